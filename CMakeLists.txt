@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.25)
+project(ssch VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SSCH_BUILD_TESTS "Build the ctest suite" ON)
+option(SSCH_BUILD_BENCH "Build the Google Benchmark programs in tests/bench" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(CGAL REQUIRED)
+
+# Warnings are errors on the project's own code only; dependencies come in as system headers.
+add_library(ssch_warnings INTERFACE)
+target_compile_options(ssch_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+
+add_subdirectory(core)
+
+if(SSCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

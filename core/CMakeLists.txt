@@ -1,0 +1,19 @@
+add_library(ssch_core
+  src/ssch.cpp
+  src/gjk.cpp
+  src/point_distance.cpp
+  src/volume.cpp
+  src/support_mesh.cpp
+  src/mesh_export.cpp
+  src/atomic_file.cpp
+  src/model.cpp
+  src/model_json.cpp
+)
+add_library(ssch::core ALIAS ssch_core)
+target_include_directories(ssch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ssch_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp CGAL::CGAL ssch_warnings)
+
+add_executable(ssch-info cli/ssch_info.cpp)
+target_link_libraries(ssch-info PRIVATE ssch::core ssch_warnings)

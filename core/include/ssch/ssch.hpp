@@ -1,0 +1,61 @@
+// Sphere swept convex hull (SSCH): V(r; P) = conv P + {b : |b| <= r} (paper eq. 13).
+//
+// Two types. `SschView` is a non-owning view (pointer, count, radius): every algorithm in core
+// takes one, so the real-time checker can keep all its swept volumes in buffers it allocated once.
+// `Ssch` owns its points and is what models, the fitter and tests build; it validates untrusted
+// data when constructed.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ssch {
+
+using Vec3 = Eigen::Vector3d;
+
+/// Raised for bad input data (files, untrusted numbers). The message is one line and names the
+/// place of the problem; command-line tools print it and exit with code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A non-owning view of an SSCH. `points` must stay valid while the view is used.
+struct SschView {
+  std::span<const Vec3> points;  ///< generating points, at least one
+  double radius = 0.0;           ///< buffer radius r >= 0
+};
+
+/// An SSCH that owns its generating points.
+class Ssch {
+ public:
+  /// A single point at the origin with radius 0.
+  Ssch() : points_{Vec3::Zero()} {}
+
+  /// Builds and validates: at least one point, all coordinates finite, radius finite and >= 0.
+  /// Throws InputError naming `context` (e.g. "model.json: /bodies/3") on violation.
+  Ssch(std::vector<Vec3> points, double radius, const std::string& context = "SSCH");
+
+  const std::vector<Vec3>& points() const { return points_; }
+  double radius() const { return radius_; }
+  std::size_t size() const { return points_.size(); }
+  SschView view() const { return {points_, radius_}; }
+
+ private:
+  std::vector<Vec3> points_;
+  double radius_ = 0.0;
+};
+
+/// Index of the generating point maximising p . direction (ties: the lowest index).
+/// The support point of V(r; P) in a unit direction n is p[supportIndex(P, n)] + r n (eq. 32).
+std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction);
+
+/// Support point of the SSCH in `direction` (need not be unit; zero gives the point itself).
+Vec3 supportPoint(const SschView& ssch, const Vec3& direction);
+
+}  // namespace ssch

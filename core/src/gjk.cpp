@@ -1,0 +1,317 @@
+// GJK_r (paper eq. 14-16) with a signed-volume style closest-point sub-algorithm.
+//
+// FLOP accounting (deterministic, so the real-time budget of Sec. IV does not depend on timing).
+// A FLOP is one double add, subtract, multiply, divide, compare or square root:
+//   support over n points ........ 6 n   (dot product 5, compare 1)
+//   gjkBegin rounding allowance .. 6 (na + nb)
+//   new simplex vertex w ......... 3
+//   support-plane bound .......... 12
+//   closest point on a segment ... 24, triangle 104, tetrahedron 100 (plus the faces it visits)
+// The worst case of one iteration is 6 (na + nb) + 3 + 12 + 100 + 4 x (104 + 3 x 24) = 6 (na + nb)
+// + 819: a degenerate tetrahedron that visits all faces and all their edges.
+#include "ssch/gjk.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ssch {
+namespace {
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+constexpr std::uint64_t kFlopsPerSupportPoint = 6;
+constexpr std::uint64_t kFlopsPerAllowancePoint = 6;
+constexpr std::uint64_t kFlopsVertex = 3;
+constexpr std::uint64_t kFlopsBound = 12;
+constexpr std::uint64_t kFlopsSegment = 24;
+constexpr std::uint64_t kFlopsTriangle = 104;
+constexpr std::uint64_t kFlopsTetrahedron = 100;
+
+// A simplex is called degenerate when its volume (area) is below this fraction of the product of
+// its edge lengths: the sine of its smallest angle is then at rounding level and barycentric
+// coordinates computed from it are meaningless, so its faces (edges) are searched instead.
+constexpr double kDegenerateRatio = 64.0 * kEpsilon;
+
+// Closest point of a sub-simplex to the origin: the vertices (indices into the simplex) whose
+// convex hull holds it in its relative interior, and their barycentric weights.
+struct Closest {
+  int count = 0;
+  std::array<int, 4> vertex{};
+  std::array<double, 4> weight{};
+  Vec3 point = Vec3::Zero();
+  double distance2 = std::numeric_limits<double>::infinity();
+};
+
+Closest closestVertex(const Vec3* w, int i) {
+  Closest c;
+  c.count = 1;
+  c.vertex[0] = i;
+  c.weight[0] = 1.0;
+  c.point = w[i];
+  c.distance2 = w[i].squaredNorm();
+  return c;
+}
+
+void keepCloser(Closest& best, const Closest& candidate) {
+  if (candidate.distance2 < best.distance2) best = candidate;
+}
+
+Closest closestSegment(const Vec3* w, int i0, int i1, std::uint64_t& flops) {
+  flops += kFlopsSegment;
+  const Vec3 d = w[i1] - w[i0];
+  const double dd = d.squaredNorm();
+  if (dd == 0.0) return closestVertex(w, i0);
+  const double t = -w[i0].dot(d) / dd;
+  if (t <= 0.0) return closestVertex(w, i0);
+  if (t >= 1.0) return closestVertex(w, i1);
+  Closest c;
+  c.count = 2;
+  c.vertex = {i0, i1, 0, 0};
+  c.weight = {1.0 - t, t, 0.0, 0.0};
+  c.point = (1.0 - t) * w[i0] + t * w[i1];
+  c.distance2 = c.point.squaredNorm();
+  return c;
+}
+
+Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& flops) {
+  flops += kFlopsTriangle;
+  const int v[3] = {i0, i1, i2};
+  const Vec3 e1 = w[i1] - w[i0];
+  const Vec3 e2 = w[i2] - w[i0];
+  const Vec3 n = e1.cross(e2);
+  const double nn = n.squaredNorm();
+  double lambda[3] = {-1.0, -1.0, -1.0};  // degenerate: every edge is searched
+  Vec3 projection = Vec3::Zero();
+  if (nn > kDegenerateRatio * kDegenerateRatio * e1.squaredNorm() * e2.squaredNorm()) {
+    // Project the origin onto the plane, then take barycentric coordinates from the signed areas
+    // of the sub-triangles it spans with each edge.
+    projection = n * (n.dot(w[i0]) / nn);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 a = w[v[(k + 1) % 3]] - projection;
+      const Vec3 b = w[v[(k + 2) % 3]] - projection;
+      lambda[k] = n.dot(a.cross(b)) / nn;
+    }
+    if (lambda[0] > 0.0 && lambda[1] > 0.0 && lambda[2] > 0.0) {
+      const double sum = lambda[0] + lambda[1] + lambda[2];
+      Closest c;
+      c.count = 3;
+      c.vertex = {i0, i1, i2, 0};
+      c.weight = {lambda[0] / sum, lambda[1] / sum, lambda[2] / sum, 0.0};
+      c.point = c.weight[0] * w[i0] + c.weight[1] * w[i1] + c.weight[2] * w[i2];
+      c.distance2 = c.point.squaredNorm();
+      return c;
+    }
+  }
+  // Outside (or degenerate): the closest point lies on an edge whose opposite weight is <= 0.
+  Closest best;
+  for (int k = 0; k < 3; ++k) {
+    if (lambda[k] <= 0.0) keepCloser(best, closestSegment(w, v[(k + 1) % 3], v[(k + 2) % 3], flops));
+  }
+  return best;
+}
+
+Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
+  flops += kFlopsTetrahedron;
+  const Vec3 e1 = w[1] - w[0];
+  const Vec3 e2 = w[2] - w[0];
+  const Vec3 e3 = w[3] - w[0];
+  const double det = e1.dot(e2.cross(e3));
+  double lambda[4] = {-1.0, -1.0, -1.0, -1.0};  // degenerate: every face is searched
+  const double scale2 = e1.squaredNorm() * e2.squaredNorm() * e3.squaredNorm();
+  if (det * det > kDegenerateRatio * kDegenerateRatio * scale2) {
+    // Cramer's rule for origin = w0 + mu1 e1 + mu2 e2 + mu3 e3.
+    const Vec3 o = -w[0];
+    lambda[1] = o.dot(e2.cross(e3)) / det;
+    lambda[2] = e1.dot(o.cross(e3)) / det;
+    lambda[3] = e1.dot(e2.cross(o)) / det;
+    lambda[0] = 1.0 - lambda[1] - lambda[2] - lambda[3];
+    if (lambda[0] >= 0.0 && lambda[1] >= 0.0 && lambda[2] >= 0.0 && lambda[3] >= 0.0) {
+      Closest c;  // the origin is inside: the hulls overlap
+      c.count = 4;
+      c.vertex = {0, 1, 2, 3};
+      c.weight = {lambda[0], lambda[1], lambda[2], lambda[3]};
+      c.point = Vec3::Zero();
+      c.distance2 = 0.0;
+      return c;
+    }
+  }
+  // Faces opposite the vertices with negative weight: face k omits vertex k.
+  constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  Closest best;
+  for (int k = 0; k < 4; ++k) {
+    if (lambda[k] < 0.0) {
+      keepCloser(best, closestTriangle(w, kFace[k][0], kFace[k][1], kFace[k][2], flops));
+    }
+  }
+  return best;
+}
+
+Closest closestOfSimplex(const Vec3* w, int size, std::uint64_t& flops) {
+  switch (size) {
+    case 1:
+      return closestVertex(w, 0);
+    case 2:
+      return closestSegment(w, 0, 1, flops);
+    case 3:
+      return closestTriangle(w, 0, 1, 2, flops);
+    default:
+      return closestTetrahedron(w, flops);
+  }
+}
+
+double maxNorm(std::span<const Vec3> points) {
+  double max2 = 0.0;
+  for (const Vec3& p : points) max2 = std::max(max2, p.squaredNorm());
+  return std::sqrt(max2);
+}
+
+// Rounding allowance. The support point chosen in floating point can miss the true minimiser of
+// x . v by the rounding of two dot products (<= 2 * 3 eps |p| |v| on each set), and forming w and
+// w . v / |v| adds a few eps (|a| + |b|) more; 16 eps (Ra + Rb), with R the largest point norm of a
+// set, covers all of it. Subtracting it from the lower bound (and adding it to the upper bound)
+// makes both bounds hold for the exact geometry of the double inputs.
+double roundingAllowance(const SschView& a, const SschView& b) {
+  return 16.0 * kEpsilon * (maxNorm(a.points) + maxNorm(b.points));
+}
+
+// Replaces the state's simplex by the closest sub-simplex of `w` and updates v and the upper bound.
+void adoptClosest(GjkState& s, const std::uint32_t* ia, const std::uint32_t* ib, const Closest& c) {
+  for (int k = 0; k < c.count; ++k) {
+    s.index_a[k] = ia[c.vertex[k]];
+    s.index_b[k] = ib[c.vertex[k]];
+    s.weight[k] = c.weight[k];
+  }
+  s.simplex_size = c.count;
+  s.closest = c.point;
+  s.hull_upper = std::sqrt(c.distance2) + s.allowance;
+}
+
+bool warmStartFits(const GjkState& s, const SschView& a, const SschView& b) {
+  if (s.simplex_size < 1 || s.simplex_size > GjkState::kMaxSimplex) return false;
+  for (int k = 0; k < s.simplex_size; ++k) {
+    if (s.index_a[k] >= a.points.size() || s.index_b[k] >= b.points.size()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void gjkBegin(GjkState& s, const SschView& a, const SschView& b) {
+  s.flops = kFlopsPerAllowancePoint * (a.points.size() + b.points.size());
+  s.allowance = roundingAllowance(a, b);
+  s.iterations = 0;
+  s.converged = false;
+  s.hull_lower = 0.0;
+  if (!warmStartFits(s, a, b)) {
+    s.simplex_size = 1;
+    s.index_a[0] = 0;
+    s.index_b[0] = 0;
+  }
+  Vec3 w[GjkState::kMaxSimplex];
+  std::uint32_t ia[GjkState::kMaxSimplex];
+  std::uint32_t ib[GjkState::kMaxSimplex];
+  const int size = s.simplex_size;
+  for (int k = 0; k < size; ++k) {
+    ia[k] = s.index_a[k];
+    ib[k] = s.index_b[k];
+    w[k] = a.points[ia[k]] - b.points[ib[k]];
+  }
+  s.flops += kFlopsVertex * size;
+  adoptClosest(s, ia, ib, closestOfSimplex(w, size, s.flops));
+  if (s.closest.squaredNorm() == 0.0) s.converged = true;  // the hulls overlap
+}
+
+bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSettings& settings) {
+  if (s.converged) return true;
+  if (s.iterations >= settings.max_iterations) {
+    s.converged = true;  // the cap: the bounds held so far stay valid
+    return true;
+  }
+  ++s.iterations;
+  const Vec3 v = s.closest;
+  const std::uint32_t new_a = static_cast<std::uint32_t>(supportIndex(a.points, -v));
+  const std::uint32_t new_b = static_cast<std::uint32_t>(supportIndex(b.points, v));
+  s.flops += kFlopsPerSupportPoint * (a.points.size() + b.points.size()) + kFlopsVertex +
+             kFlopsBound;
+  const Vec3 w_new = a.points[new_a] - b.points[new_b];
+  const double v_norm = v.norm();
+
+  // Support-plane bound: every x in conv(A - B) has x . v >= w . v (eq. 14).
+  const double bound = w_new.dot(v) / v_norm - s.allowance;
+  s.hull_lower = std::max({s.hull_lower, bound, 0.0});
+  if (s.hull_upper - s.hull_lower <=
+      settings.relative_tolerance * s.hull_upper + 4.0 * s.allowance) {
+    s.converged = true;
+    return true;
+  }
+  for (int k = 0; k < s.simplex_size; ++k) {
+    if (s.index_a[k] == new_a && s.index_b[k] == new_b) {
+      s.converged = true;  // the support point is already a vertex: no progress is possible
+      return true;
+    }
+  }
+
+  Vec3 w[GjkState::kMaxSimplex];
+  std::uint32_t ia[GjkState::kMaxSimplex];
+  std::uint32_t ib[GjkState::kMaxSimplex];
+  const int size = s.simplex_size + 1;
+  for (int k = 0; k < s.simplex_size; ++k) {
+    ia[k] = s.index_a[k];
+    ib[k] = s.index_b[k];
+    w[k] = a.points[ia[k]] - b.points[ib[k]];
+  }
+  s.flops += kFlopsVertex * s.simplex_size;
+  ia[size - 1] = new_a;
+  ib[size - 1] = new_b;
+  w[size - 1] = w_new;
+  const Closest c = closestOfSimplex(w, size, s.flops);
+  if (!(c.distance2 < v.squaredNorm())) {
+    s.converged = true;  // rounding stalls the descent; keep the previous simplex
+    return true;
+  }
+  adoptClosest(s, ia, ib, c);
+  if (c.distance2 == 0.0) {
+    s.hull_lower = 0.0;
+    s.converged = true;  // the origin is in the simplex: the hulls overlap
+  }
+  return s.converged;
+}
+
+GjkResult gjkResult(const GjkState& s, const SschView& a, const SschView& b) {
+  GjkResult r;
+  const double radii = a.radius + b.radius;
+  // Subtracting the radii rounds too; one more allowance of eps (radii + bound) covers it.
+  const double lower = s.hull_lower - radii - 2.0 * kEpsilon * (radii + s.hull_lower);
+  const double upper = s.hull_upper - radii + 2.0 * kEpsilon * (radii + s.hull_upper);
+  r.lower = std::max(lower, 0.0);
+  r.upper = std::max(upper, 0.0);
+  r.iterations = s.iterations;
+  r.flops = s.flops;
+  r.converged = s.converged;
+  Vec3 on_a = Vec3::Zero();
+  Vec3 on_b = Vec3::Zero();
+  for (int k = 0; k < s.simplex_size; ++k) {
+    on_a += s.weight[k] * a.points[s.index_a[k]];
+    on_b += s.weight[k] * b.points[s.index_b[k]];
+  }
+  const double v_norm = s.closest.norm();
+  if (v_norm > radii && v_norm > 0.0) {
+    const Vec3 unit = s.closest / v_norm;  // points from B to A
+    r.closest_a = on_a - a.radius * unit;
+    r.closest_b = on_b + b.radius * unit;
+  } else {
+    r.closest_a = r.closest_b = 0.5 * (on_a + on_b);  // overlapping: one common witness
+  }
+  return r;
+}
+
+GjkResult gjkDistance(const SschView& a, const SschView& b, const GjkSettings& settings,
+                      GjkState* state) {
+  GjkState local;
+  GjkState& s = state ? *state : local;
+  gjkBegin(s, a, b);
+  while (!gjkIterate(s, a, b, settings)) {
+  }
+  return gjkResult(s, a, b);
+}
+
+}  // namespace ssch

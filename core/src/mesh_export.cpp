@@ -1,0 +1,77 @@
+#include "ssch/mesh_export.hpp"
+
+#include <assimp/Exporter.hpp>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+#include "ssch/atomic_file.hpp"
+#include "ssch/ssch.hpp"
+
+namespace ssch {
+namespace {
+
+// assimp exporter ids: binary STL, OBJ without a material file (a .mtl beside the temporary file
+// would carry the temporary name), binary PLY.
+const char* formatFor(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".stl") return "stlb";
+  if (extension == ".obj") return "objnomtl";
+  if (extension == ".ply") return "plyb";
+  throw InputError(file.string() + ": unknown mesh format '" + extension +
+                   "', expected .stl, .obj or .ply");
+}
+
+aiMesh* toAssimp(const NamedMesh& named) {
+  auto* mesh = new aiMesh();
+  mesh->mName = aiString(named.name);
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  mesh->mMaterialIndex = 0;
+  mesh->mNumVertices = static_cast<unsigned>(named.mesh.vertices.size());
+  mesh->mVertices = new aiVector3D[mesh->mNumVertices];
+  for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
+    const Vec3& v = named.mesh.vertices[i];
+    mesh->mVertices[i] = aiVector3D(static_cast<ai_real>(v.x()), static_cast<ai_real>(v.y()),
+                                    static_cast<ai_real>(v.z()));
+  }
+  mesh->mNumFaces = static_cast<unsigned>(named.mesh.triangles.size());
+  mesh->mFaces = new aiFace[mesh->mNumFaces];
+  for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+    aiFace& face = mesh->mFaces[f];
+    face.mNumIndices = 3;
+    face.mIndices = new unsigned[3];
+    std::copy(named.mesh.triangles[f].begin(), named.mesh.triangles[f].end(), face.mIndices);
+  }
+  return mesh;
+}
+
+}  // namespace
+
+void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::path& file) {
+  const char* format = formatFor(file);
+  aiScene scene;  // owns and frees everything attached below
+  scene.mNumMaterials = 1;
+  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mNumMeshes = static_cast<unsigned>(meshes.size());
+  scene.mMeshes = new aiMesh*[meshes.size()];
+  scene.mRootNode = new aiNode("root");
+  scene.mRootNode->mNumMeshes = scene.mNumMeshes;
+  scene.mRootNode->mMeshes = new unsigned[meshes.size()];
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    scene.mMeshes[i] = toAssimp(meshes[i]);
+    scene.mRootNode->mMeshes[i] = i;
+  }
+  writeAtomically(file, [&](const std::filesystem::path& temporary) {
+    Assimp::Exporter exporter;
+    if (exporter.Export(&scene, format, temporary.string()) != aiReturn_SUCCESS) {
+      throw std::runtime_error(file.string() + ": cannot export mesh: " +
+                               exporter.GetErrorString());
+    }
+  });
+}
+
+}  // namespace ssch

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(ssch_oracle STATIC oracle/exact_distance.cpp oracle/brute_force_distance.cpp)
+target_include_directories(ssch_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL ssch_warnings)
+
+# One test executable per source file beside the concept it tests.
+function(ssch_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ssch::core ssch_oracle GTest::gtest_main ssch_warnings
+                                        ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "SSCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+ssch_add_test(ssch_test)
+ssch_add_test(gjk_test)
+ssch_add_test(gjk_exact_test)
+ssch_add_test(point_distance_test)
+ssch_add_test(volume_test)
+ssch_add_test(support_mesh_test assimp::assimp)
+ssch_add_test(model_json_test)
+ssch_add_test(sample_robot_test assimp::assimp CGAL::CGAL)
+
+if(SSCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,125 @@
+// Steiner volumes against closed forms and against Monte Carlo with a brute-force membership test.
+#include "ssch/volume.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "oracle/brute_force_distance.hpp"
+#include "test_random.hpp"
+
+namespace ssch {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void expectRelative(double actual, double expected, double tolerance = 1e-12) {
+  EXPECT_NEAR(actual, expected, tolerance * std::abs(expected)) << "expected " << expected;
+}
+
+TEST(Volume, Sphere) {
+  const SschMeasures m = measure({std::vector<Vec3>{{1, 2, 3}}, 0.7});
+  EXPECT_EQ(m.dimension, 0);
+  expectRelative(m.volume, 4.0 / 3.0 * kPi * std::pow(0.7, 3));
+  expectRelative(m.area, 4.0 * kPi * 0.49);
+}
+
+TEST(Volume, CapsuleWithRedundantCollinearPoints) {
+  const double r = 0.3;
+  const double length = 1.7;
+  const Vec3 axis = Vec3(1, 2, -2).normalized();
+  const std::vector<Vec3> points = {Vec3::Zero(), length * axis, 0.25 * length * axis,
+                                    length * axis};
+  const SschMeasures m = measure({points, r});
+  EXPECT_EQ(m.dimension, 1);
+  expectRelative(m.volume, kPi * r * r * length + 4.0 / 3.0 * kPi * r * r * r);
+  expectRelative(m.area, 2 * kPi * r * length + 4 * kPi * r * r);
+}
+
+TEST(Volume, SphereSweptBox) {
+  const double a = 0.4, b = 0.9, c = 1.3, r = 0.15;
+  std::vector<Vec3> points;
+  for (int i = 0; i < 8; ++i) points.emplace_back(i & 1 ? a : 0, i & 2 ? b : 0, i & 4 ? c : 0);
+  const SschMeasures m = measure({points, r});
+  EXPECT_EQ(m.dimension, 3);
+  expectRelative(m.hull_volume, a * b * c);
+  expectRelative(m.hull_area, 2 * (a * b + b * c + c * a));
+  expectRelative(m.mean_curvature, kPi * (a + b + c));
+  expectRelative(m.volume, a * b * c + 2 * (a * b + b * c + c * a) * r + kPi * (a + b + c) * r * r +
+                               4.0 / 3.0 * kPi * r * r * r);
+}
+
+TEST(Volume, SphereSweptTriangle) {
+  const Vec3 p(0.1, 0.2, 0.3), q(1.1, 0.4, -0.2), s(0.3, 1.5, 0.7);
+  const double r = 0.2;
+  const double area = 0.5 * (q - p).cross(s - p).norm();
+  const double perimeter = (q - p).norm() + (s - q).norm() + (p - s).norm();
+  // Slab 2 r x area, half cylinders along the edges, a sphere at the corners.
+  const double expected = 2 * r * area + 0.5 * kPi * r * r * perimeter + 4.0 / 3.0 * kPi * r * r * r;
+  const SschMeasures flat = measure({std::vector<Vec3>{p, q, s}, r});
+  EXPECT_EQ(flat.dimension, 2);
+  expectRelative(flat.volume, expected);
+  // The rounded midpoint of an edge lies off the plane by an ulp: the hull is a sliver
+  // tetrahedron, and its measures must still be those of the triangle.
+  const SschMeasures sliver = measure({std::vector<Vec3>{p, q, s, 0.5 * (p + q)}, r});
+  expectRelative(sliver.volume, expected);
+}
+
+TEST(Volume, RegularTetrahedron) {
+  const std::vector<Vec3> t = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  const double edge = std::sqrt(8.0);
+  const double dihedral = std::acos(1.0 / 3.0);
+  const SschMeasures m = measure({t, 0.0});
+  expectRelative(m.hull_volume, edge * edge * edge / (6 * std::sqrt(2.0)));
+  expectRelative(m.hull_area, std::sqrt(3.0) * edge * edge);
+  expectRelative(m.mean_curvature, 0.5 * 6 * edge * (kPi - dihedral));
+}
+
+TEST(Volume, ScaleInvariance) {
+  std::vector<Vec3> box;
+  for (int i = 0; i < 8; ++i) box.emplace_back(i & 1 ? 1 : 0, i & 2 ? 2 : 0, i & 4 ? 3 : 0);
+  const double unit = measure({box, 0.5}).volume;
+  for (double s : {1e-4, 1e3}) {
+    std::vector<Vec3> scaled;
+    for (const Vec3& p : box) scaled.push_back(s * p + Vec3(7 * s, -3 * s, s));
+    expectRelative(measure({scaled, 0.5 * s}).volume, unit * s * s * s, 1e-12);
+  }
+}
+
+TEST(Volume, MatchesMonteCarloWithinFourSigma) {
+  test::Random random(99);
+  for (int trial = 0; trial < 12; ++trial) {
+    std::vector<Vec3> points;
+    const int n = random.integer(1, 7);
+    for (int i = 0; i < n; ++i) points.push_back(random.inBox(0.5));
+    if (trial % 4 == 1) {
+      for (Vec3& p : points) p.z() = 0.1;  // flat
+    }
+    const double radius = random.uniform(0.05, 0.3);
+    const double exact = measure({points, radius}).volume;
+    // Sample the bounding box of the points grown by the radius.
+    Vec3 lo = points[0], hi = points[0];
+    for (const Vec3& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    lo.array() -= radius;
+    hi.array() += radius;
+    const double box = (hi - lo).prod();
+    const int samples = 40000;
+    int inside = 0;
+    for (int s = 0; s < samples; ++s) {
+      const Vec3 x(random.uniform(lo.x(), hi.x()), random.uniform(lo.y(), hi.y()),
+                   random.uniform(lo.z(), hi.z()));
+      if (oracle::bruteForcePointHullDistance(points, x) <= radius) ++inside;
+    }
+    const double fraction = static_cast<double>(inside) / samples;
+    const double estimate = fraction * box;
+    const double sigma = box * std::sqrt(fraction * (1 - fraction) / samples);
+    EXPECT_NEAR(exact, estimate, 4 * sigma) << "trial " << trial << " n " << n;
+  }
+}
+
+}  // namespace
+}  // namespace ssch
