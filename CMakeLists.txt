@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(CLI11 REQUIRED)
 
 # Warnings are errors on the project's own code only; dependencies come in as system headers.
 add_library(ssch_warnings INTERFACE)

@@ -8,6 +8,7 @@ add_library(ssch_core
   src/atomic_file.cpp
   src/model.cpp
   src/model_json.cpp
+  src/kinematics.cpp
 )
 add_library(ssch::core ALIAS ssch_core)
 target_include_directories(ssch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -16,4 +17,4 @@ target_link_libraries(ssch_core
   PRIVATE assimp::assimp CGAL::CGAL ssch_warnings)
 
 add_executable(ssch-info cli/ssch_info.cpp)
-target_link_libraries(ssch-info PRIVATE ssch::core ssch_warnings)
+target_link_libraries(ssch-info PRIVATE ssch::core CLI11::CLI11 ssch_warnings)

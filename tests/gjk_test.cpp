@@ -36,8 +36,8 @@ TEST(Gjk, PointToPointSubtractsBothRadii) {
 
 TEST(Gjk, CubeFaceEdgeAndCorner) {
   const auto a = cube(Vec3::Zero(), 1.0);
-  expectDistance(distance(a, 0, cube(Vec3(5, 0.3, -0.2), 1.0), 0), 3.0, 5.0);  // face-face
-  expectDistance(distance(a, 0, {{3, 3, 0}}, 0), std::sqrt(8.0), 5.0);          // edge
+  expectDistance(distance(a, 0, cube(Vec3(5, 0.3, -0.2), 1.0), 0), 3.0, 5.0);           // face-face
+  expectDistance(distance(a, 0, {{3, 3, 0}}, 0), std::sqrt(8.0), 5.0);                  // edge
   expectDistance(distance(a, 0, {{2, 3, 4}}, 0.5), std::sqrt(1 + 4 + 9.0) - 0.5, 5.0);  // corner
 }
 

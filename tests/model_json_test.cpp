@@ -92,9 +92,9 @@ TEST(ModelJson, DefaultSweepsFollowThePaper) {
       parent = limb + std::to_string(i);
     }
   }
-  const Model m = parseModel(R"({"format": "ssch-model", "version": 1, "frames": [)" + frames +
-                                 R"(], "bodies": []})",
-                             "tree.json");
+  const Model m = parseModel(
+      R"({"format": "ssch-model", "version": 1, "frames": [)" + frames + R"(], "bodies": []})",
+      "tree.json");
   std::string sweeps;
   for (const Frame& f : m.frames) {
     if (f.joint) sweeps += f.name + "=" + toString(f.joint->sweep) + " ";
@@ -106,12 +106,14 @@ TEST(ModelJson, DefaultSweepsFollowThePaper) {
 
 struct Malformed {
   const char* name;
-  const char* from;  // replaced in kValid ...
-  const char* to;    // ... by this
-  const char* error; // the exact message
+  const char* from;   // replaced in kValid ...
+  const char* to;     // ... by this
+  const char* error;  // the exact message
 };
 
-void PrintTo(const Malformed& c, std::ostream* out) { *out << c.name; }
+void PrintTo(const Malformed& c, std::ostream* out) {
+  *out << c.name;
+}
 
 class ModelJsonErrors : public ::testing::TestWithParam<Malformed> {};
 
@@ -143,7 +145,8 @@ const Malformed kMalformed[] = {
     {"units", R"("units": "m")", R"("units": "mm")",
      "arm.json: /units: expected \"m\", got string \"mm\""},
     {"ignore pairs not array", R"("ignore_pairs": [["b1", "b2", "adjacent links"], ["b2", "b3"]])",
-     R"("ignore_pairs": "none")", "arm.json: /ignore_pairs: expected an array, got string \"none\""},
+     R"("ignore_pairs": "none")",
+     "arm.json: /ignore_pairs: expected an array, got string \"none\""},
     {"missing radius", R"("radius": 0.02, )", "",
      "arm.json: /bodies/1/radius: required field is missing"},
     {"radius wrong type", R"("radius": 0.02)", R"("radius": "big")",
@@ -162,7 +165,8 @@ const Malformed kMalformed[] = {
     {"unknown sweep", R"("sweep": "circ2")", R"("sweep": "circ7")",
      "arm.json: /frames/1/joint/sweep: expected circ1, circ2, circS:N, trans1 or trans2, got "
      "string \"circ7\""},
-    {"sweep for another joint type", R"("deceleration": 3)", R"("deceleration": 3, "sweep": "circ1")",
+    {"sweep for another joint type", R"("deceleration": 3)",
+     R"("deceleration": 3, "sweep": "circ1")",
      "arm.json: /frames/3/joint/sweep: operator circ1 does not fit a prismatic joint"},
     {"zero axis", R"("axis": [1, 0, 0])", R"("axis": [0, 0, 0])",
      "arm.json: /frames/3/joint/axis: expected a unit vector"},
@@ -190,7 +194,8 @@ const Malformed kMalformed[] = {
      "arm.json: /ignore_pairs/1: unknown body 'b7'"},
     {"ignore pair of one", R"(["b2", "b3"])", R"(["b2"])",
      "arm.json: /ignore_pairs/1: expected [body, body] or [body, body, reason], got an array of 1"},
-    {"fit not object", R"("fit": {"source": "meshes/link1.stl", "vertices": 900, "validated": "exact"})",
+    {"fit not object",
+     R"("fit": {"source": "meshes/link1.stl", "vertices": 900, "validated": "exact"})",
      R"("fit": 7)", "arm.json: /bodies/0/fit: expected an object, got number 7"},
     {"frame not object", R"({"name": "world"})", R"("world")",
      "arm.json: /frames/0: expected an object, got string \"world\""},
@@ -213,7 +218,8 @@ TEST(ModelJson, CycleInTheFrameTreeIsNamed) {
     parseModel(text, "cycle.json");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "cycle.json: /frames/1/parent: the frame tree has a cycle through 'a'");
+    EXPECT_EQ(std::string(e.what()),
+              "cycle.json: /frames/1/parent: the frame tree has a cycle through 'a'");
   }
 }
 

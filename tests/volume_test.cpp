@@ -56,7 +56,8 @@ TEST(Volume, SphereSweptTriangle) {
   const double area = 0.5 * (q - p).cross(s - p).norm();
   const double perimeter = (q - p).norm() + (s - q).norm() + (p - s).norm();
   // Slab 2 r x area, half cylinders along the edges, a sphere at the corners.
-  const double expected = 2 * r * area + 0.5 * kPi * r * r * perimeter + 4.0 / 3.0 * kPi * r * r * r;
+  const double expected =
+      2 * r * area + 0.5 * kPi * r * r * perimeter + 4.0 / 3.0 * kPi * r * r * r;
   const SschMeasures flat = measure({std::vector<Vec3>{p, q, s}, r});
   EXPECT_EQ(flat.dimension, 2);
   expectRelative(flat.volume, expected);

@@ -104,7 +104,8 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
   // Outside (or degenerate): the closest point lies on an edge whose opposite weight is <= 0.
   Closest best;
   for (int k = 0; k < 3; ++k) {
-    if (lambda[k] <= 0.0) keepCloser(best, closestSegment(w, v[(k + 1) % 3], v[(k + 2) % 3], flops));
+    if (lambda[k] <= 0.0)
+      keepCloser(best, closestSegment(w, v[(k + 1) % 3], v[(k + 2) % 3], flops));
   }
   return best;
 }
@@ -230,8 +231,8 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
   const Vec3 v = s.closest;
   const std::uint32_t new_a = static_cast<std::uint32_t>(supportIndex(a.points, -v));
   const std::uint32_t new_b = static_cast<std::uint32_t>(supportIndex(b.points, v));
-  s.flops += kFlopsPerSupportPoint * (a.points.size() + b.points.size()) + kFlopsVertex +
-             kFlopsBound;
+  s.flops +=
+      kFlopsPerSupportPoint * (a.points.size() + b.points.size()) + kFlopsVertex + kFlopsBound;
   const Vec3 w_new = a.points[new_a] - b.points[new_b];
   const double v_norm = v.norm();
 

@@ -1,7 +1,7 @@
 #include "ssch/mesh_export.hpp"
 
-#include <assimp/Exporter.hpp>
 #include <assimp/scene.h>
+#include <assimp/Exporter.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -55,7 +55,7 @@ void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::p
   const char* format = formatFor(file);
   aiScene scene;  // owns and frees everything attached below
   scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMeshes = static_cast<unsigned>(meshes.size());
   scene.mMeshes = new aiMesh*[meshes.size()];
   scene.mRootNode = new aiNode("root");
@@ -68,8 +68,8 @@ void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::p
   writeAtomically(file, [&](const std::filesystem::path& temporary) {
     Assimp::Exporter exporter;
     if (exporter.Export(&scene, format, temporary.string()) != aiReturn_SUCCESS) {
-      throw std::runtime_error(file.string() + ": cannot export mesh: " +
-                               exporter.GetErrorString());
+      throw std::runtime_error(file.string() +
+                               ": cannot export mesh: " + exporter.GetErrorString());
     }
   });
 }

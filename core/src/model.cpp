@@ -66,9 +66,13 @@ namespace {
   throw InputError(source + ": " + where + ": " + problem);
 }
 
-std::string framePath(std::size_t i) { return "/frames/" + std::to_string(i); }
+std::string framePath(std::size_t i) {
+  return "/frames/" + std::to_string(i);
+}
 
-bool isRotation(JointType type) { return type != JointType::kPrismatic; }
+bool isRotation(JointType type) {
+  return type != JointType::kPrismatic;
+}
 
 void validateJoint(const Joint& joint, const std::string& source, const std::string& where) {
   if (joint.name.empty()) fail(source, where + "/name", "expected a non-empty joint name");
@@ -90,9 +94,9 @@ void validateJoint(const Joint& joint, const std::string& source, const std::str
   const bool rotary_sweep = joint.sweep.kind != SweepOperator::Kind::kTrans1 &&
                             joint.sweep.kind != SweepOperator::Kind::kTrans2;
   if (rotary_sweep != isRotation(joint.type)) {
-    fail(source, where + "/sweep",
-         "operator " + toString(joint.sweep) + " does not fit a " + toString(joint.type) +
-             " joint");
+    fail(
+        source, where + "/sweep",
+        "operator " + toString(joint.sweep) + " does not fit a " + toString(joint.type) + " joint");
   }
 }
 
@@ -141,8 +145,8 @@ void validateModel(const Model& model, const std::string& source) {
     while (!model.frames[at].parent.empty()) {
       at = frame_index.at(model.frames[at].parent);
       if (++depth > static_cast<int>(model.frames.size())) {
-        fail(source, framePath(i) + "/parent", "the frame tree has a cycle through '" +
-                                                   frame.name + "'");
+        fail(source, framePath(i) + "/parent",
+             "the frame tree has a cycle through '" + frame.name + "'");
       }
     }
     if (depth > kMaxFrameDepth) {

@@ -182,7 +182,8 @@ void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep) {
   const std::size_t n = model.frames.size();
   std::vector<int> parent(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!model.frames[i].parent.empty()) parent[i] = static_cast<int>(index[model.frames[i].parent]);
+    if (!model.frames[i].parent.empty())
+      parent[i] = static_cast<int>(index[model.frames[i].parent]);
   }
   // moving[i]: the subtree of frame i holds a joint; branches[i]: children with moving subtrees.
   std::vector<bool> moving(n, false);
@@ -233,7 +234,9 @@ std::string errorPosition(const std::string& text, std::size_t byte) {
   return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
-OrderedJson vec3Json(const Vec3& v) { return OrderedJson::array({v.x(), v.y(), v.z()}); }
+OrderedJson vec3Json(const Vec3& v) {
+  return OrderedJson::array({v.x(), v.y(), v.z()});
+}
 
 OrderedJson optionalJson(const std::optional<double>& x) {
   return x ? OrderedJson(*x) : OrderedJson(nullptr);

@@ -18,7 +18,9 @@ using Point3 = Kernel::Point_3;
 using Point2 = Kernel::Point_2;
 using HullMesh = CGAL::Surface_mesh<Point3>;
 
-Vec3 toVec(const Point3& p) { return {p.x(), p.y(), p.z()}; }
+Vec3 toVec(const Point3& p) {
+  return {p.x(), p.y(), p.z()};
+}
 
 // V, S, M of conv P; see volume.hpp for the lower-dimensional conventions.
 struct HullMeasures {
@@ -157,8 +159,8 @@ SschMeasures measure(const SschView& ssch) {
   m.hull_volume = hull.volume;
   m.hull_area = hull.area;
   m.mean_curvature = hull.mean_curvature;
-  m.volume = hull.volume + r * (hull.area + r * (hull.mean_curvature + r * (4.0 / 3.0) *
-                                                                           std::numbers::pi));
+  m.volume = hull.volume +
+             r * (hull.area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
   m.area = hull.area + r * (2.0 * hull.mean_curvature + r * 4.0 * std::numbers::pi);
   return m;
 }

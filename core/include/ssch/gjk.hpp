@@ -40,17 +40,18 @@ struct GjkState {
   /// iterations since `gjkBegin` (paper footnote 4), so it never decreases within one geometry.
   double hull_lower = 0.0;
   double hull_upper = std::numeric_limits<double>::infinity();
-  double allowance = 0.0;  ///< rounding allowance of this geometry, see gjk.cpp
-  int iterations = 0;      ///< iterations since `gjkBegin`
-  bool converged = false;  ///< no further iteration can improve the bounds
-  std::uint64_t flops = 0; ///< FLOPs counted since `gjkBegin` (costs documented in gjk.cpp)
+  double allowance = 0.0;   ///< rounding allowance of this geometry, see gjk.cpp
+  int iterations = 0;       ///< iterations since `gjkBegin`
+  bool converged = false;   ///< no further iteration can improve the bounds
+  std::uint64_t flops = 0;  ///< FLOPs counted since `gjkBegin` (costs documented in gjk.cpp)
 };
 
 /// Bounds on the distance of the two SSCHs (radii subtracted, clamped at 0).
 struct GjkResult {
   double lower = 0.0;  ///< true lower bound on d(V(ra; A), V(rb; B))
   double upper = 0.0;  ///< true upper bound on d(V(ra; A), V(rb; B))
-  Vec3 closest_a = Vec3::Zero();  ///< witness points on the two SSCH surfaces (equal if overlapping)
+  Vec3 closest_a =
+      Vec3::Zero();  ///< witness points on the two SSCH surfaces (equal if overlapping)
   Vec3 closest_b = Vec3::Zero();
   int iterations = 0;
   std::uint64_t flops = 0;

@@ -38,10 +38,10 @@ struct Joint {
   Vec3 axis = Vec3::UnitZ();  ///< unit vector in the frame's own coordinates
   double lower = 0.0;         ///< position limits (ignored for continuous joints)
   double upper = 0.0;
-  double velocity = 0.0;                ///< velocity limit, > 0
-  std::optional<double> acceleration;   ///< a_max of eq. 37
-  std::optional<double> deceleration;   ///< a_B of eq. 36
-  double uncertainty = 0.0;             ///< widens the joint interval on both sides
+  double velocity = 0.0;               ///< velocity limit, > 0
+  std::optional<double> acceleration;  ///< a_max of eq. 37
+  std::optional<double> deceleration;  ///< a_B of eq. 36
+  double uncertainty = 0.0;            ///< widens the joint interval on both sides
   SweepOperator sweep;
   std::optional<Mimic> mimic;
 };

@@ -12,12 +12,12 @@
 namespace ssch {
 
 struct SschMeasures {
-  int dimension = 0;          ///< affine dimension of conv P: 0 point, 1 segment, 2 polygon, 3 solid
-  double hull_volume = 0.0;   ///< V
-  double hull_area = 0.0;     ///< S (for a polygon: both sides)
-  double mean_curvature = 0.0;///< M
-  double volume = 0.0;        ///< volume of V(r; P)
-  double area = 0.0;          ///< surface area of V(r; P)
+  int dimension = 0;         ///< affine dimension of conv P: 0 point, 1 segment, 2 polygon, 3 solid
+  double hull_volume = 0.0;  ///< V
+  double hull_area = 0.0;    ///< S (for a polygon: both sides)
+  double mean_curvature = 0.0;  ///< M
+  double volume = 0.0;          ///< volume of V(r; P)
+  double area = 0.0;            ///< surface area of V(r; P)
 };
 
 /// Measures of the SSCH. The convex hull is computed with CGAL's exact predicates, so the
@@ -25,7 +25,11 @@ struct SschMeasures {
 /// evaluated in double precision.
 SschMeasures measure(const SschView& ssch);
 
-inline double volume(const SschView& ssch) { return measure(ssch).volume; }
-inline double surfaceArea(const SschView& ssch) { return measure(ssch).area; }
+inline double volume(const SschView& ssch) {
+  return measure(ssch).volume;
+}
+inline double surfaceArea(const SschView& ssch) {
+  return measure(ssch).area;
+}
 
 }  // namespace ssch
