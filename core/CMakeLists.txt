@@ -9,6 +9,10 @@ add_library(ssch_core
   src/model.cpp
   src/model_json.cpp
   src/kinematics.cpp
+  src/intervals.cpp
+  src/sweep.cpp
+  src/checker.cpp
+  src/trajectory.cpp
 )
 add_library(ssch::core ALIAS ssch_core)
 target_include_directories(ssch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -18,3 +22,7 @@ target_link_libraries(ssch_core
 
 add_executable(ssch-info cli/ssch_info.cpp)
 target_link_libraries(ssch-info PRIVATE ssch::core CLI11::CLI11 ssch_warnings)
+
+add_executable(ssch-check cli/ssch_check.cpp)
+target_link_libraries(ssch-check PRIVATE ssch::core CLI11::CLI11 ssch_warnings)
+target_compile_definitions(ssch-check PRIVATE SSCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

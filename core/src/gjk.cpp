@@ -7,8 +7,9 @@
 //   new simplex vertex w ......... 3
 //   support-plane bound .......... 12
 //   closest point on a segment ... 24, triangle 104, tetrahedron 100 (plus the faces it visits)
-// The worst case of one iteration is 6 (na + nb) + 3 + 12 + 100 + 4 x (104 + 3 x 24) = 6 (na + nb)
-// + 819: a degenerate tetrahedron that visits all faces and all their edges.
+// The worst case of one iteration is 6 (na + nb) + 4 x 3 + 12 + 100 + 4 x (104 + 3 x 24)
+// = 6 (na + nb) + 828 (gjkWorstCaseIterationFlops): re-forming four vertices and a degenerate
+// tetrahedron that visits all faces and all their edges.
 #include "ssch/gjk.hpp"
 
 #include <algorithm>
@@ -25,6 +26,9 @@ constexpr std::uint64_t kFlopsBound = 12;
 constexpr std::uint64_t kFlopsSegment = 24;
 constexpr std::uint64_t kFlopsTriangle = 104;
 constexpr std::uint64_t kFlopsTetrahedron = 100;
+// A degenerate tetrahedron visits all four faces, each of which visits all three edges.
+constexpr std::uint64_t kFlopsWorstClosest =
+    kFlopsTetrahedron + 4 * (kFlopsTriangle + 3 * kFlopsSegment);
 
 // A simplex is called degenerate when its volume (area) is below this fraction of the product of
 // its edge lengths: the sine of its smallest angle is then at rounding level and barycentric
@@ -277,13 +281,26 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
   return s.converged;
 }
 
+double gjkLowerBound(const GjkState& s, double radii) {
+  // Subtracting the radii rounds too; one more allowance of eps (radii + bound) covers it.
+  return std::max(s.hull_lower - radii - 2.0 * kEpsilon * (radii + s.hull_lower), 0.0);
+}
+
+std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb) {
+  return kFlopsPerAllowancePoint * (na + nb) + GjkState::kMaxSimplex * kFlopsVertex +
+         kFlopsWorstClosest;
+}
+
+std::uint64_t gjkWorstCaseIterationFlops(std::size_t na, std::size_t nb) {
+  return kFlopsPerSupportPoint * (na + nb) + kFlopsVertex * GjkState::kMaxSimplex + kFlopsBound +
+         kFlopsWorstClosest;
+}
+
 GjkResult gjkResult(const GjkState& s, const SschView& a, const SschView& b) {
   GjkResult r;
   const double radii = a.radius + b.radius;
-  // Subtracting the radii rounds too; one more allowance of eps (radii + bound) covers it.
-  const double lower = s.hull_lower - radii - 2.0 * kEpsilon * (radii + s.hull_lower);
   const double upper = s.hull_upper - radii + 2.0 * kEpsilon * (radii + s.hull_upper);
-  r.lower = std::max(lower, 0.0);
+  r.lower = gjkLowerBound(s, radii);
   r.upper = std::max(upper, 0.0);
   r.iterations = s.iterations;
   r.flops = s.flops;

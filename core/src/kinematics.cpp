@@ -46,10 +46,12 @@ Kinematics::Kinematics(const Model& model) : frames_(model.frames) {
   for (const Frame& frame : frames_) origin_.push_back(originPose(frame.origin));
 
   std::map<std::string, int> joint_index;
-  for (const Frame& frame : frames_) {
-    if (frame.joint && !frame.joint->mimic) {
-      joint_index[frame.joint->name] = static_cast<int>(joint_names_.size());
-      joint_names_.push_back(frame.joint->name);
+  for (int i = 0; i < n; ++i) {
+    const auto& joint = frames_[i].joint;
+    if (joint && !joint->mimic) {
+      joint_index[joint->name] = static_cast<int>(joint_names_.size());
+      joint_names_.push_back(joint->name);
+      joint_frame_.push_back(i);
     }
   }
   driver_.assign(n, -1);

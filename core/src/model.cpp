@@ -91,6 +91,9 @@ void validateJoint(const Joint& joint, const std::string& source, const std::str
     fail(source, where + "/deceleration", "expected a value > 0");
   }
   if (!(joint.uncertainty >= 0.0)) fail(source, where + "/uncertainty", "expected a value >= 0");
+  if (joint.sweep.kind == SweepOperator::Kind::kCircS && joint.sweep.segments > 8) {
+    fail(source, where + "/sweep", "circS:N supports N <= 8");
+  }
   const bool rotary_sweep = joint.sweep.kind != SweepOperator::Kind::kTrans1 &&
                             joint.sweep.kind != SweepOperator::Kind::kTrans2;
   if (rotary_sweep != isRotation(joint.type)) {

@@ -71,6 +71,15 @@ bool gjkIterate(GjkState& state, const SschView& a, const SschView& b,
 /// The bounds and witness points the state holds for the SSCHs (radii subtracted).
 GjkResult gjkResult(const GjkState& state, const SschView& a, const SschView& b);
 
+/// The state's lower bound on d(V(ra; A), V(rb; B)) for radii ra + rb (what gjkResult returns as
+/// `lower`, without the witness points).
+double gjkLowerBound(const GjkState& state, double radii);
+
+/// Worst-case FLOPs of one `gjkBegin` and of one `gjkIterate` for point counts na and nb (the
+/// real-time checker reserves these before each step, so it never overspends its budget).
+std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb);
+std::uint64_t gjkWorstCaseIterationFlops(std::size_t na, std::size_t nb);
+
 /// Runs GJK to convergence or to the iteration cap. If `state` is given it is warm-started and
 /// left holding the final simplex.
 GjkResult gjkDistance(const SschView& a, const SschView& b, const GjkSettings& settings = {},

@@ -46,6 +46,8 @@ class Kinematics {
   int jointIndex(const std::string& name) const;
   /// The independent joint that drives `frame` (its own or its mimic master's), -1 if fixed.
   int drivingJoint(int frame) const { return driver_[frame]; }
+  /// The frame moved by independent joint `joint`.
+  int jointFrame(int joint) const { return joint_frame_[joint]; }
 
   /// Value of the frame's joint for the independent joint vector q (mimic applied).
   double frameJointValue(int frame, std::span<const double> q) const;
@@ -64,6 +66,7 @@ class Kinematics {
   std::vector<Pose> origin_;
   std::vector<std::string> joint_names_;
   std::vector<int> driver_;
+  std::vector<int> joint_frame_;
 };
 
 }  // namespace ssch

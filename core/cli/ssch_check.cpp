@@ -1,0 +1,289 @@
+// ssch-check: the swept-volume self-collision checker on one state or a trajectory.
+//
+//   ssch-check MODEL.json (--q Q1,Q2,... [--qd V1,V2,...] | --trajectory TRAJ.csv)
+//              [--mode plain|realtime] [--budget-flops 55000] [--latency 0.01]
+//              [--safety-distance 0] [--acceleration A] [--deceleration B]
+//              [--out CYCLES.csv] [--plot FIG.png] [--export-swept DIR] [--quiet]
+//
+// Exit code 0 when the run completed (brake decisions are data), 2 for bad input.
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "ssch/atomic_file.hpp"
+#include "ssch/checker.hpp"
+#include "ssch/mesh_export.hpp"
+#include "ssch/model_json.hpp"
+#include "ssch/trajectory.hpp"
+
+#ifndef SSCH_SCRIPTS_DIR
+#define SSCH_SCRIPTS_DIR "scripts"
+#endif
+
+namespace {
+
+using namespace ssch;
+
+struct Options {
+  std::string model;
+  std::string q;
+  std::string qd;
+  std::string trajectory;
+  std::string mode = "realtime";
+  std::uint64_t budget_flops = 55000;
+  double latency = 0.01;
+  double safety_distance = 0.0;
+  std::optional<double> acceleration;
+  std::optional<double> deceleration;
+  std::string out;
+  std::string plot;
+  std::string export_swept;
+  bool quiet = false;
+};
+
+std::vector<double> parseList(const std::string& text, std::size_t expected, const char* option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !std::isfinite(value)) {
+      throw InputError(std::string(option) + ": '" + item + "' is not a finite number");
+    }
+    values.push_back(value);
+  }
+  if (values.size() != expected) {
+    throw InputError(std::string(option) + ": expected " + std::to_string(expected) +
+                     " values (one per independent joint), got " + std::to_string(values.size()));
+  }
+  return values;
+}
+
+struct CycleRecord {
+  double t = 0.0;
+  CycleResult result;
+  double microseconds = 0.0;
+};
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+std::string pairName(const Checker& checker, int pair, bool first) {
+  if (pair < 0) return "";
+  const BodyPair& p = checker.pairs()[pair];
+  return checker.model().bodies[first ? p.body_a : p.body_b].name;
+}
+
+void writeCycles(const Checker& checker, const std::vector<CycleRecord>& records,
+                 const std::string& file) {
+  std::ostringstream csv;
+  csv << "t,brake,min_distance,body_a,body_b,flops\n";
+  csv.precision(17);
+  for (const CycleRecord& r : records) {
+    csv << r.t << ',' << (r.result.brake ? 1 : 0) << ',' << r.result.min_distance << ','
+        << pairName(checker, r.result.min_pair, true) << ','
+        << pairName(checker, r.result.min_pair, false) << ',' << r.result.distance_flops << '\n';
+  }
+  writeFileAtomically(file, csv.str());
+}
+
+void exportSwept(const Checker& checker, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const BodyPair& pair : checker.pairs()) {
+    const std::string a = checker.model().bodies[pair.body_a].name;
+    const std::string b = checker.model().bodies[pair.body_b].name;
+    exportMeshes({{a, supportMesh(checker.sweptVolume(pair.volume_a))},
+                  {b, supportMesh(checker.sweptVolume(pair.volume_b))}},
+                 std::filesystem::path(dir) / (a + "--" + b + ".obj"));
+  }
+}
+
+// The three series of the paper's Fig. 9: bodies at the current state, the swept volumes (plain
+// algorithm) and the real-time bound, each as the minimum over all pairs.
+void plot(const Model& model, const CheckerSettings& settings, const Trajectory& trajectory,
+          const std::string& file) {
+  Checker plain(model, settings);
+  Checker realtime(model, settings);
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t,state,plain,realtime,brake\n";
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    const auto& q = trajectory.position[k];
+    const auto& qd = trajectory.velocity[k];
+    const CycleResult p = plain.cycle(q, qd, CheckMode::kPlain);
+    const CycleResult r = realtime.cycle(q, qd, CheckMode::kRealtime);
+    const std::vector<double> state = stateDistances(plain, q);
+    const double state_min = state.empty() ? 0.0 : *std::min_element(state.begin(), state.end());
+    csv << trajectory.time[k] << ',' << state_min << ',' << p.min_distance << ',' << r.min_distance
+        << ',' << (r.brake ? 1 : 0) << '\n';
+  }
+  const auto data =
+      std::filesystem::temp_directory_path() / ("ssch-plot-" + std::to_string(::getpid()) + ".csv");
+  writeFileAtomically(data, csv.str());
+  const char* env = std::getenv("SSCH_SCRIPTS_DIR");
+  const std::string script = std::string(env ? env : SSCH_SCRIPTS_DIR) + "/plot_distances.py";
+  writeAtomically(file, [&](const std::filesystem::path& temporary) {
+    const std::string command = "/usr/bin/python3 '" + script + "' '" + data.string() + "' '" +
+                                temporary.string() + "' '" + model.name + "'";
+    const int status = std::system(command.c_str());
+    if (status != 0) throw std::runtime_error("plotting failed: " + command);
+  });
+  std::filesystem::remove(data);
+}
+
+void progress(std::size_t done, std::size_t total, double seconds) {
+  const int width = 40;
+  const int filled = static_cast<int>(width * done / std::max<std::size_t>(total, 1));
+  const double eta = done > 0 ? seconds * (total - done) / done : 0.0;
+  std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu cycles, ETA %.0f s ", filled,
+               "########################################", width - filled, "", done, total, eta);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+int run(const Options& options) {
+  const Model model = readModel(options.model);
+  CheckerSettings settings;
+  settings.intervals.latency = options.latency;
+  settings.intervals.default_acceleration = options.acceleration;
+  settings.intervals.default_deceleration = options.deceleration;
+  settings.safety_distance = options.safety_distance;
+  settings.budget_flops = options.budget_flops;
+  Checker checker(model, settings);
+  const Kinematics& kinematics = checker.kinematics();
+  const auto joints = static_cast<std::size_t>(kinematics.jointCount());
+
+  Trajectory trajectory;
+  if (!options.trajectory.empty()) {
+    trajectory = readTrajectory(options.trajectory, kinematics);
+  } else {
+    trajectory.time = {0.0};
+    trajectory.position = {parseList(options.q, joints, "--q")};
+    trajectory.velocity = {options.qd.empty() ? std::vector<double>(joints, 0.0)
+                                              : parseList(options.qd, joints, "--qd")};
+  }
+  const CheckMode mode = options.mode == "plain" ? CheckMode::kPlain : CheckMode::kRealtime;
+  const bool show_progress =
+      !options.quiet && ::isatty(STDERR_FILENO) && trajectory.time.size() > 200;
+
+  std::vector<CycleRecord> records;
+  records.reserve(trajectory.time.size());
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t closest = 0;
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    const auto before = std::chrono::steady_clock::now();
+    const CycleResult result = checker.cycle(trajectory.position[k], trajectory.velocity[k], mode);
+    const auto after = std::chrono::steady_clock::now();
+    records.push_back({trajectory.time[k], result,
+                       std::chrono::duration<double, std::micro>(after - before).count()});
+    if (result.min_distance < records[closest].result.min_distance) closest = k;
+    if (show_progress && (k % 100 == 0 || k + 1 == trajectory.time.size())) {
+      progress(k + 1, trajectory.time.size(), std::chrono::duration<double>(after - start).count());
+    }
+  }
+  if (!options.out.empty()) writeCycles(checker, records, options.out);
+  if (!options.export_swept.empty()) {
+    // The swept volumes of the cycle with the smallest distance: rerun up to it.
+    Checker replay(model, settings);
+    for (std::size_t k = 0; k <= closest; ++k) {
+      replay.cycle(trajectory.position[k], trajectory.velocity[k], mode);
+    }
+    exportSwept(replay, options.export_swept);
+  }
+  if (!options.plot.empty()) plot(model, settings, trajectory, options.plot);
+
+  if (!options.quiet) {
+    const CheckerCounts c = checker.counts();
+    std::vector<double> micros;
+    std::vector<double> flops;
+    int brakes = 0;
+    for (const CycleRecord& r : records) {
+      micros.push_back(r.microseconds);
+      flops.push_back(static_cast<double>(r.result.distance_flops));
+      brakes += r.result.brake ? 1 : 0;
+    }
+    const CycleRecord& min = records[closest];
+    std::printf("model %s: %d bodies, %d points, %d swept volumes, %d swept points, %d pairs\n",
+                model.name.c_str(), c.bodies, c.points, c.swept_volumes, c.swept_points, c.pairs);
+    std::printf("mode %s, budget %llu FLOPs, latency %g s, safety distance %g m\n",
+                options.mode.c_str(), static_cast<unsigned long long>(options.budget_flops),
+                options.latency, options.safety_distance);
+    std::printf("%-28s %s\n", "cycles", std::to_string(records.size()).c_str());
+    std::printf("%-28s %d\n", "brake cycles", brakes);
+    std::printf("%-28s %.6f m (%s - %s, t = %g s)\n", "min distance bound", min.result.min_distance,
+                pairName(checker, min.result.min_pair, true).c_str(),
+                pairName(checker, min.result.min_pair, false).c_str(), min.t);
+    std::printf("%-28s %.1f / %.1f\n", "time per cycle [us] med/max", median(micros),
+                *std::max_element(micros.begin(), micros.end()));
+    std::printf("%-28s %.0f / %.0f\n", "distance FLOPs med/max", median(flops),
+                *std::max_element(flops.begin(), flops.end()));
+    std::printf("%-28s %llu\n", "sweep FLOPs per cycle",
+                static_cast<unsigned long long>(records.back().result.sweep_flops));
+    if (records.size() == 1) {
+      std::printf("decision: %s\n",
+                  records[0].result.brake ? "BRAKE" : "safe to wait one more cycle");
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ssch-check: swept-volume self-collision check of a robot's braking motion"};
+  Options o;
+  app.add_option("model", o.model, "collision model (JSON v1)")->required();
+  auto* q = app.add_option("--q", o.q, "joint positions, comma separated (independent joints)");
+  app.add_option("--qd", o.qd, "joint velocities, comma separated (default 0)")->needs(q);
+  auto* trajectory =
+      app.add_option("--trajectory", o.trajectory, "trajectory CSV: t,<joints...>[,<joint>.vel]");
+  q->excludes(trajectory);
+  app.add_option("--mode", o.mode, "plain (GJK_r to convergence) or realtime (FLOP budget)")
+      ->check(CLI::IsMember({"plain", "realtime"}));
+  app.add_option("--budget-flops", o.budget_flops, "real-time FLOP budget per cycle");
+  app.add_option("--latency", o.latency, "t_L of eq. 36 [s]")->check(CLI::NonNegativeNumber);
+  app.add_option("--safety-distance", o.safety_distance, "brake at or below this distance [m]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--acceleration", o.acceleration,
+                 "a_max for joints the model gives none [rad/s^2]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--deceleration", o.deceleration, "a_B for joints the model gives none [rad/s^2]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", o.out, "per-cycle CSV: t,brake,min_distance,body_a,body_b,flops");
+  app.add_option("--plot", o.plot, "PNG of distances over time (paper Fig. 9)");
+  app.add_option("--export-swept", o.export_swept, "folder for every pair's swept volumes (OBJ)");
+  app.add_flag("--quiet", o.quiet, "no summary, no progress bar");
+  try {
+    app.parse(argc, argv);
+    if (o.q.empty() && o.trajectory.empty()) throw CLI::RequiredError("--q or --trajectory");
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return run(o);
+  } catch (const ssch::InputError& e) {
+    std::cerr << "ssch-check: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ssch-check: " << e.what() << "\n";
+    return 1;
+  }
+}

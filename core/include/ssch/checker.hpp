@@ -1,0 +1,143 @@
+// The swept-volume self-collision checker (paper Sec. I steps 1-4, Sec. III, Sec. IV).
+//
+// Construction does all allocation: it resolves the kinematic tree, the body pairs and their
+// lowest common ancestor (lca) frames (Fig. 3), and lays out one buffer for every swept volume
+// V_k^i a pair needs (eq. 12). `cycle` then runs one control cycle without allocating or throwing:
+//   1. joint intervals from (q, qd) (eq. 35-37),
+//   2. swept volumes of every body, joint by joint from its frame down to the shallowest lca it
+//      is checked in (eq. 12, operators eq. 18, 24-28),
+//   3. distances of every non-ignored pair in its lca frame:
+//      plain:     GJK_r to convergence for every pair (eq. 15-16);
+//      real-time: bounds D carried over by eq. 30-31, then GJK_r iterations under a FLOP budget,
+//                 first on pairs not proven safe (3c), then round robin (3d),
+//   4. brake when some bound is <= the safety distance.
+//
+// Real-time FLOP budget: before each GJK step the checker compares the step's worst case
+// (gjk.cpp: 6 (na + nb) + 819 for an iteration, 12 (na + nb) + 815 for starting a pair on new
+// geometry) with what is left, so a cycle never spends more than `budget_flops` on distances.
+// The sweep and eq. 30-31 cost a fixed amount per cycle that depends only on the model.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ssch/gjk.hpp"
+#include "ssch/intervals.hpp"
+#include "ssch/kinematics.hpp"
+#include "ssch/model.hpp"
+#include "ssch/sweep.hpp"
+
+namespace ssch {
+
+enum class CheckMode { kPlain, kRealtime };
+
+struct CheckerSettings {
+  IntervalSettings intervals;
+  double safety_distance = 0.0;        ///< brake when a distance bound is <= this [m]
+  std::uint64_t budget_flops = 55000;  ///< real-time mode: FLOPs per cycle for GJK_r iterations
+  GjkSettings gjk;
+};
+
+/// A swept volume V_k^i: body i swept into frame k; its points live in the checker's buffer.
+struct SweptVolume {
+  int body = 0;
+  int frame = 0;
+  std::uint32_t offset = 0;  ///< first point in the buffer
+  std::uint32_t count = 0;
+  double radius = 0.0;
+  double change = 0.0;  ///< Delta of eq. 30 against the previous cycle
+};
+
+struct BodyPair {
+  int body_a = 0;
+  int body_b = 0;
+  int lca = 0;       ///< frame the pair is checked in
+  int volume_a = 0;  ///< index of V_lca^a
+  int volume_b = 0;
+};
+
+struct CycleResult {
+  bool brake = true;
+  double min_distance = 0.0;  ///< smallest lower bound of all pairs [m]
+  int min_pair = -1;          ///< its index in pairs(), -1 if the model has no pairs
+  std::uint64_t distance_flops = 0;
+  std::uint64_t sweep_flops = 0;
+  int gjk_iterations = 0;
+  int unproven_pairs = 0;  ///< pairs whose bound is <= the safety distance
+};
+
+/// The sizes the paper reports for Justin (Sec. III-F): bodies, points, swept volumes, points.
+struct CheckerCounts {
+  int bodies = 0;
+  int points = 0;
+  int swept_volumes = 0;
+  int swept_points = 0;
+  int pairs = 0;
+};
+
+class Checker {
+ public:
+  /// Throws InputError for a model the checker cannot use (e.g. a joint without a_max or a_B
+  /// and no default), or std::length_error if a swept volume would exceed 2^31 points.
+  Checker(const Model& model, const CheckerSettings& settings);
+
+  /// One control cycle for joint positions q and velocities qd (one value per independent
+  /// joint, in Kinematics::jointNames() order). No allocation, no exception.
+  CycleResult cycle(std::span<const double> q, std::span<const double> qd, CheckMode mode) noexcept;
+
+  /// Forgets the real-time state: all bounds back to 0, GJK states cold (as at construction).
+  void reset() noexcept;
+
+  const Kinematics& kinematics() const { return kinematics_; }
+  const Model& model() const { return model_; }
+  const CheckerSettings& settings() const { return settings_; }
+  CheckerCounts counts() const;
+  const std::vector<BodyPair>& pairs() const { return pairs_; }
+  const std::vector<SweptVolume>& sweptVolumes() const { return volumes_; }
+  /// The volume's current points and radius (valid until the next cycle).
+  SschView sweptVolume(int index) const;
+  /// The current lower bound D of a pair.
+  double bound(int pair) const { return bounds_[pair]; }
+  /// The joint intervals of the last cycle, per frame.
+  std::span<const Interval> frameIntervals() const { return frame_intervals_; }
+
+ private:
+  void sweepAll(std::span<const double> q, std::span<const double> qd, std::uint64_t& flops);
+  void updateChanges(std::uint64_t& flops);
+  void runPlain(CycleResult& result);
+  void runRealtime(CycleResult& result);
+  // One GJK step on a pair within the remaining budget; false when the budget does not allow it.
+  bool stepPair(int pair, std::uint64_t& remaining, CycleResult& result);
+
+  Model model_;
+  CheckerSettings settings_;
+  Kinematics kinematics_;
+  JointIntervals intervals_;
+
+  // For every body, the chain of swept volumes from its own frame downward (index into volumes_).
+  std::vector<std::vector<int>> body_volumes_;
+  std::vector<SweptVolume> volumes_;
+  std::vector<Vec3> points_;           // this cycle's swept points
+  std::vector<Vec3> previous_points_;  // last cycle's, for eq. 30
+  std::vector<double> previous_radius_;
+  bool has_previous_ = false;
+
+  std::vector<Pose> origin_;               // per frame
+  std::vector<Interval> frame_intervals_;  // per frame
+  std::vector<JointSweep> joint_sweeps_;   // per frame
+
+  std::vector<BodyPair> pairs_;
+  std::vector<double> bounds_;        // D per pair
+  std::vector<GjkState> states_;      // per pair, persistent across cycles
+  std::vector<std::uint64_t> begun_;  // cycle number in which the pair's state last began
+  std::uint64_t cycle_number_ = 0;
+  std::size_t round_robin_ = 0;
+};
+
+/// Lower bounds on the distances of the bodies themselves (not swept) at configuration q, one per
+/// pair of `checker.pairs()`, to GJK precision. For plots and tests: it allocates.
+std::vector<double> stateDistances(const Checker& checker, std::span<const double> q);
+
+}  // namespace ssch

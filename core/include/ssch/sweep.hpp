@@ -1,0 +1,65 @@
+// Sweep operators: the effect of one joint moving through an interval on an SSCH (paper
+// Sec. III-E to III-G). Each maps V(r; P) in the joint's frame C_i to an SSCH in the parent frame
+// C_j that contains the input for every joint value in the interval:
+//   first the joint motion in the auxiliary frame C_i' (eq. 22-28), then the fixed origin (eq. 18).
+//
+// Points are split into their axial part h = (p . a) a and their radial part u = p - h, whose
+// length rho is the radius of the circle the point travels on. The paper writes |p_l| for rho
+// (an upper bound) and writes eq. 25 and 26 with the whole position vector p_{1/2}; in 3D only
+// the radial part may be scaled or added, otherwise points off the rotation plane through the
+// origin leave the bound (a point on the axis would be moved along it). This code uses the
+// radial part; see README, "Sweep operators".
+//
+// Intervals wider than the operator's formula allows (circ1, circ2: 2 phi >= pi; circS:N:
+// Delta alpha > pi / 3) use a bound of the full circle instead: the circle's centre h with radius
+// rho for circ1 and circ2, a circumscribed regular (N+2)-gon for circS:N. The number of output
+// points never depends on the interval, so eq. 30 can pair points from cycle to cycle.
+//
+// Rounding: each step adds 32 eps (max |p| + |t| + r) + 4 eps r' to the radius, a bound on the
+// rounding of the rotation matrices, the point transforms and the radius formula, so the output
+// contains the exact swept volume of the double inputs.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "ssch/intervals.hpp"
+#include "ssch/kinematics.hpp"
+#include "ssch/model.hpp"
+
+namespace ssch {
+
+/// Output points per input point: circ1 1, circ2 2, circS:N N+2, trans1 1, trans2 2.
+int sweepMultiplier(const SweepOperator& op);
+
+/// Largest N of circS:N.
+inline constexpr int kMaxCircSegments = 8;
+
+/// One joint's sweep for one cycle, with the frame's fixed origin folded in. Every operator maps
+/// each input point p to `count` output points that are affine in p (the axial part (p . a) a is
+/// linear in p), so the per-point work is `count` 3x3 transforms; the output radius is
+///   r' = r + radius_per_rho * max rho + radius_offset   (+ the rounding allowance).
+struct JointSweep {
+  int count = 1;  ///< sweepMultiplier of the operator
+  Eigen::Matrix3d linear[kMaxCircSegments + 2];
+  Vec3 translation[kMaxCircSegments + 2];
+  Vec3 axis = Vec3::UnitZ();      ///< unit axis in the joint's frame, for rho
+  double radius_per_rho = 0.0;    ///< circ1: sin phi (eq. 24); circ2: (1 - cos phi) / 2 (eq. 25)
+  double radius_offset = 0.0;     ///< trans1: |d1 - d0| / 2 (eq. 27)
+  double translation_norm = 0.0;  ///< largest |translation|, for the rounding allowance
+  bool full_circle = false;       ///< the interval is too wide for the operator's own formula
+};
+
+/// Prepares a moving joint's sweep over `interval`, followed by the fixed transform `origin`.
+JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const Pose& origin,
+                             std::uint64_t& flops);
+
+/// A fixed frame (eq. 18) as a sweep with one affine map.
+JointSweep prepareFixed(const Pose& origin);
+
+/// Applies the sweep to (points, radius). `out` must hold sweep.count * points.size() points;
+/// output k of point l is out[l * count + k]. Returns the output radius.
+double applySweep(const JointSweep& sweep, std::span<const Vec3> points, double radius,
+                  std::span<Vec3> out, std::uint64_t& flops);
+
+}  // namespace ssch

@@ -1,0 +1,302 @@
+#include "ssch/checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+namespace ssch {
+namespace {
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+// Swept volumes beyond this many points are refused at construction: they would not fit a
+// real-time cycle anyway, and a model that asks for them most likely uses circ2 (or circS) on
+// too many joints of a chain.
+constexpr std::uint64_t kMaxVolumePoints = 1u << 20;
+constexpr std::uint64_t kFlopsChangePerPoint = 12;  // eq. 30: difference, norm, max
+constexpr std::uint64_t kFlopsBoundUpdate = 3;      // eq. 31
+
+int stepsToAncestor(const Kinematics& kinematics, int frame, int ancestor) {
+  int steps = 0;
+  for (int at = frame; at != ancestor; at = kinematics.parent(at)) ++steps;
+  return steps;
+}
+
+}  // namespace
+
+Checker::Checker(const Model& model, const CheckerSettings& settings)
+    : model_(model),
+      settings_(settings),
+      kinematics_(model_),
+      intervals_(kinematics_, settings.intervals) {
+  if (!(settings.safety_distance >= 0.0) || !std::isfinite(settings.safety_distance)) {
+    throw InputError("safety distance: expected a finite value >= 0 m");
+  }
+  const int body_count = static_cast<int>(model_.bodies.size());
+  std::vector<int> body_frame(body_count);
+  for (int i = 0; i < body_count; ++i)
+    body_frame[i] = kinematics_.frameIndex(model_.bodies[i].frame);
+
+  std::set<std::pair<std::string, std::string>> ignored;
+  for (const IgnorePair& p : model_.ignore_pairs) {
+    ignored.insert({p.body_a, p.body_b});
+    ignored.insert({p.body_b, p.body_a});
+  }
+  std::vector<int> steps_needed(body_count, 0);
+  for (int a = 0; a < body_count; ++a) {
+    for (int b = a + 1; b < body_count; ++b) {
+      if (ignored.count({model_.bodies[a].name, model_.bodies[b].name})) continue;
+      BodyPair pair;
+      pair.body_a = a;
+      pair.body_b = b;
+      pair.lca = kinematics_.lowestCommonAncestor(body_frame[a], body_frame[b]);
+      steps_needed[a] =
+          std::max(steps_needed[a], stepsToAncestor(kinematics_, body_frame[a], pair.lca));
+      steps_needed[b] =
+          std::max(steps_needed[b], stepsToAncestor(kinematics_, body_frame[b], pair.lca));
+      pairs_.push_back(pair);
+    }
+  }
+
+  // Lay out the chain of swept volumes of every body (eq. 12).
+  std::uint64_t total = 0;
+  body_volumes_.resize(body_count);
+  for (int i = 0; i < body_count; ++i) {
+    std::uint64_t count = model_.bodies[i].shape.size();
+    int frame = body_frame[i];
+    for (int step = 0; step <= steps_needed[i]; ++step) {
+      if (step > 0) {
+        const auto& joint = kinematics_.frame(frame).joint;
+        if (joint) count *= static_cast<std::uint64_t>(sweepMultiplier(joint->sweep));
+        frame = kinematics_.parent(frame);
+      }
+      if (count > kMaxVolumePoints) {
+        throw InputError("body '" + model_.bodies[i].name + "': its swept volume in frame '" +
+                         kinematics_.frame(frame).name + "' would have " + std::to_string(count) +
+                         " points; use circ1 or trans1 on more joints of its chain");
+      }
+      SweptVolume v;
+      v.body = i;
+      v.frame = frame;
+      v.offset = static_cast<std::uint32_t>(total);
+      v.count = static_cast<std::uint32_t>(count);
+      v.radius = model_.bodies[i].shape.radius();
+      body_volumes_[i].push_back(static_cast<int>(volumes_.size()));
+      volumes_.push_back(v);
+      total += count;
+      if (total > std::numeric_limits<std::uint32_t>::max()) {
+        throw std::length_error("swept volumes exceed 2^32 points");
+      }
+    }
+  }
+  points_.assign(total, Vec3::Zero());
+  // A body in its own frame is the body itself (the first volume of its chain), in both buffers.
+  for (int i = 0; i < body_count; ++i) {
+    const SweptVolume& own = volumes_[body_volumes_[i][0]];
+    std::copy(model_.bodies[i].shape.points().begin(), model_.bodies[i].shape.points().end(),
+              points_.begin() + own.offset);
+  }
+  previous_points_ = points_;
+  previous_radius_.assign(volumes_.size(), 0.0);
+  for (BodyPair& pair : pairs_) {
+    pair.volume_a =
+        body_volumes_[pair.body_a][stepsToAncestor(kinematics_, body_frame[pair.body_a], pair.lca)];
+    pair.volume_b =
+        body_volumes_[pair.body_b][stepsToAncestor(kinematics_, body_frame[pair.body_b], pair.lca)];
+  }
+
+  origin_.reserve(kinematics_.frameCount());
+  for (int f = 0; f < kinematics_.frameCount(); ++f)
+    origin_.push_back(originPose(kinematics_.frame(f).origin));
+  frame_intervals_.assign(kinematics_.frameCount(), Interval{});
+  joint_sweeps_.reserve(kinematics_.frameCount());
+  for (int f = 0; f < kinematics_.frameCount(); ++f)
+    joint_sweeps_.push_back(prepareFixed(origin_[f]));
+  bounds_.assign(pairs_.size(), 0.0);
+  states_.assign(pairs_.size(), GjkState{});
+  begun_.assign(pairs_.size(), std::numeric_limits<std::uint64_t>::max());
+}
+
+CheckerCounts Checker::counts() const {
+  CheckerCounts c;
+  c.bodies = static_cast<int>(model_.bodies.size());
+  for (const Body& body : model_.bodies) c.points += static_cast<int>(body.shape.size());
+  c.swept_volumes = static_cast<int>(volumes_.size());
+  c.swept_points = static_cast<int>(points_.size());
+  c.pairs = static_cast<int>(pairs_.size());
+  return c;
+}
+
+SschView Checker::sweptVolume(int index) const {
+  const SweptVolume& v = volumes_[index];
+  return {std::span<const Vec3>(points_.data() + v.offset, v.count), v.radius};
+}
+
+void Checker::reset() noexcept {
+  std::fill(bounds_.begin(), bounds_.end(), 0.0);
+  std::fill(states_.begin(), states_.end(), GjkState{});
+  std::fill(begun_.begin(), begun_.end(), std::numeric_limits<std::uint64_t>::max());
+  has_previous_ = false;
+  round_robin_ = 0;
+}
+
+void Checker::sweepAll(std::span<const double> q, std::span<const double> qd,
+                       std::uint64_t& flops) {
+  intervals_.compute(q, qd, frame_intervals_);
+  for (int f = 0; f < kinematics_.frameCount(); ++f) {
+    const auto& joint = kinematics_.frame(f).joint;
+    if (joint) joint_sweeps_[f] = prepareJointSweep(*joint, frame_intervals_[f], origin_[f], flops);
+  }
+  for (const std::vector<int>& chain : body_volumes_) {
+    for (std::size_t k = 1; k < chain.size(); ++k) {
+      const SweptVolume& in = volumes_[chain[k - 1]];
+      SweptVolume& out = volumes_[chain[k]];
+      // The step from in.frame to its parent (= out.frame): its joint, then its origin.
+      out.radius = applySweep(
+          joint_sweeps_[in.frame], std::span<const Vec3>(points_.data() + in.offset, in.count),
+          in.radius, std::span<Vec3>(points_.data() + out.offset, out.count), flops);
+    }
+  }
+}
+
+void Checker::updateChanges(std::uint64_t& flops) {
+  for (std::size_t v = 0; v < volumes_.size(); ++v) {
+    SweptVolume& volume = volumes_[v];
+    double max_move = 0.0;
+    double max_norm = 0.0;
+    for (std::uint32_t l = volume.offset; l < volume.offset + volume.count; ++l) {
+      max_move = std::max(max_move, (points_[l] - previous_points_[l]).norm());
+      max_norm =
+          std::max(max_norm, std::abs(points_[l].maxCoeff()) + std::abs(points_[l].minCoeff()));
+    }
+    flops += volume.count * kFlopsChangePerPoint;
+    // eq. 30, plus the rounding of the subtraction and the norm.
+    const double change = max_move + volume.radius - previous_radius_[v];
+    volume.change = std::max(change, 0.0) + 8.0 * kEpsilon * (max_norm + volume.radius);
+  }
+}
+
+bool Checker::stepPair(int p, std::uint64_t& remaining, CycleResult& result) {
+  const BodyPair& pair = pairs_[p];
+  const SschView a = sweptVolume(pair.volume_a);
+  const SschView b = sweptVolume(pair.volume_b);
+  GjkState& state = states_[p];
+  const std::uint64_t before = begun_[p] == cycle_number_ ? state.flops : 0;
+  if (begun_[p] != cycle_number_) {
+    if (gjkWorstCaseBeginFlops(a.points.size(), b.points.size()) > remaining) return false;
+    gjkBegin(state, a, b);
+    begun_[p] = cycle_number_;
+  } else {
+    if (gjkWorstCaseIterationFlops(a.points.size(), b.points.size()) > remaining) return false;
+    gjkIterate(state, a, b, settings_.gjk);
+    ++result.gjk_iterations;
+  }
+  const std::uint64_t spent = state.flops - before;
+  remaining -= spent;
+  result.distance_flops += spent;
+  // Footnote 4: an iteration whose own bound is lower never lowers D.
+  bounds_[p] = std::max(bounds_[p], gjkLowerBound(state, a.radius + b.radius));
+  return true;
+}
+
+void Checker::runPlain(CycleResult& result) {
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const SschView a = sweptVolume(pairs_[p].volume_a);
+    const SschView b = sweptVolume(pairs_[p].volume_b);
+    GjkState& state = states_[p];
+    gjkBegin(state, a, b);
+    while (!gjkIterate(state, a, b, settings_.gjk)) ++result.gjk_iterations;
+    begun_[p] = cycle_number_;
+    result.distance_flops += state.flops;
+    bounds_[p] = gjkLowerBound(state, a.radius + b.radius);
+  }
+}
+
+void Checker::runRealtime(CycleResult& result) {
+  if (!has_previous_) {
+    std::fill(bounds_.begin(), bounds_.end(), 0.0);  // no valid bound yet (paper Fig. 10)
+  } else {
+    for (std::size_t p = 0; p < pairs_.size(); ++p) {  // eq. 31
+      const double shrink =
+          volumes_[pairs_[p].volume_a].change + volumes_[pairs_[p].volume_b].change;
+      bounds_[p] = std::max(bounds_[p] - shrink, 0.0);
+    }
+    result.sweep_flops += kFlopsBoundUpdate * pairs_.size();
+  }
+  std::uint64_t remaining = settings_.budget_flops;
+  const double safe = settings_.safety_distance;
+  const auto converged = [&](std::size_t p) {
+    return begun_[p] == cycle_number_ && states_[p].converged;
+  };
+  // 3c: pairs not proven safe first, each until proven, converged, or out of budget.
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    while (bounds_[p] <= safe && !converged(p)) {
+      if (!stepPair(static_cast<int>(p), remaining, result)) return;
+    }
+  }
+  // 3d: one step per pair, round robin, while the budget lasts and some pair can improve.
+  std::size_t idle = 0;
+  while (idle < pairs_.size()) {
+    const std::size_t p = round_robin_;
+    round_robin_ = (round_robin_ + 1) % pairs_.size();
+    if (converged(p)) {
+      ++idle;
+      continue;
+    }
+    if (!stepPair(static_cast<int>(p), remaining, result)) return;
+    idle = 0;
+  }
+}
+
+CycleResult Checker::cycle(std::span<const double> q, std::span<const double> qd,
+                           CheckMode mode) noexcept {
+  CycleResult result;
+  ++cycle_number_;
+  if (mode == CheckMode::kRealtime) {
+    std::swap(points_, previous_points_);  // swaps buffers; both keep the bodies' own points
+    for (std::size_t v = 0; v < volumes_.size(); ++v) previous_radius_[v] = volumes_[v].radius;
+  }
+  sweepAll(q, qd, result.sweep_flops);
+  if (mode == CheckMode::kRealtime) {
+    if (has_previous_) updateChanges(result.sweep_flops);
+    runRealtime(result);
+    has_previous_ = true;
+  } else {
+    runPlain(result);
+    has_previous_ = false;  // plain cycles do not maintain the previous geometry
+  }
+  result.min_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (bounds_[p] < result.min_distance) {
+      result.min_distance = bounds_[p];
+      result.min_pair = static_cast<int>(p);
+    }
+    if (bounds_[p] <= settings_.safety_distance) ++result.unproven_pairs;
+  }
+  result.brake = result.unproven_pairs > 0;
+  return result;
+}
+
+std::vector<double> stateDistances(const Checker& checker, std::span<const double> q) {
+  const Kinematics& kinematics = checker.kinematics();
+  const Model& model = checker.model();
+  std::vector<Pose> world(kinematics.frameCount());
+  kinematics.worldPoses(q, world);
+  std::vector<std::vector<Vec3>> placed;
+  for (const Body& body : model.bodies) {
+    const Pose& pose = world[kinematics.frameIndex(body.frame)];
+    std::vector<Vec3> points;
+    for (const Vec3& p : body.shape.points()) points.push_back(pose * p);
+    placed.push_back(std::move(points));
+  }
+  std::vector<double> distances;
+  for (const BodyPair& pair : checker.pairs()) {
+    distances.push_back(gjkDistance({placed[pair.body_a], model.bodies[pair.body_a].shape.radius()},
+                                    {placed[pair.body_b], model.bodies[pair.body_b].shape.radius()})
+                            .lower);
+  }
+  return distances;
+}
+
+}  // namespace ssch
