@@ -589,11 +589,16 @@ def build_joints():
         J.append({"name": name, "type": "fixed", "parent": parent, "child": name,
                   "xyz": clean(xyz), "rpy": (0.0, 0.0, 0.0)})
 
-    rev("torso0", "base", (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), -1.6, 1.6, 1.5, 300.0, "circ2")
-    rev("torso1", "torso0", (0.0, 0.0, 0.12), (0.0, 1.0, 0.0), -0.4, 1.2, 1.5, 300.0, "circ2")
-    rev("torso2", "torso1", (0.0, 0.0, 0.22), (0.0, 1.0, 0.0), -1.2, 0.4, 1.5, 300.0, "circ2",
+    # Sweeps: circ2 on the first three joints of every limb, circ1 on the torso and beyond the
+    # third limb joint. DESIGN.md's default (the paper's choice for Justin) would also put circ2
+    # on the four torso joints; measured on hands-approach.csv that multiplies the swept points
+    # by 5 (14,460 instead of 2,752) for the same first brake (1.75 s, plain algorithm), and the
+    # real-time cycle by 3, so the sample model records circ1 there.
+    rev("torso0", "base", (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), -1.6, 1.6, 1.5, 300.0, "circ1")
+    rev("torso1", "torso0", (0.0, 0.0, 0.12), (0.0, 1.0, 0.0), -0.4, 1.2, 1.5, 300.0, "circ1")
+    rev("torso2", "torso1", (0.0, 0.0, 0.22), (0.0, 1.0, 0.0), -1.2, 0.4, 1.5, 300.0, "circ1",
         {"joint": "torso1", "multiplier": -1.0, "offset": 0.0})
-    rev("torso3", "torso2", (0.0, 0.0, 0.20), (0.0, 1.0, 0.0), -0.5, 0.8, 1.5, 200.0, "circ2")
+    rev("torso3", "torso2", (0.0, 0.0, 0.20), (0.0, 1.0, 0.0), -0.5, 0.8, 1.5, 200.0, "circ1")
     fixed("backpack", "torso3", (-0.155, 0.0, 0.13))
     for side, m in (("l", False), ("r", True)):
         fixed(side + "Shoulder", "torso3", mirror((0.0, 0.13, 0.20)) if m else (0.0, 0.13, 0.20))

@@ -354,9 +354,11 @@ TEST_F(SampleRobot, ModelParsesWithTheExpectedStructure) {
         EXPECT_EQ(f.joint->mimic->multiplier, -1.0);
         EXPECT_EQ(f.joint->mimic->offset, 0.0);
       }
-      // Sweep operators as in the paper for Justin: circ2 up to the third joint of each arm.
-      const bool distal = f.name.size() == 5 && f.name.compare(1, 3, "Arm") == 0 &&
-                          f.name[4] >= '3' && f.name[4] <= '6';
+      // Sweep operators: circ2 on the first three joints of each limb (arms, neck), circ1 on the
+      // torso and on the distal arm joints (see the generator for the measurement behind it).
+      const bool distal = (f.name.size() == 5 && f.name.compare(1, 3, "Arm") == 0 &&
+                           f.name[4] >= '3' && f.name[4] <= '6') ||
+                          f.name.compare(0, 5, "torso") == 0;
       EXPECT_EQ(ssch::toString(f.joint->sweep), distal ? "circ1" : "circ2") << f.name;
       EXPECT_EQ(f.joint->acceleration.value_or(0.0), 20.0);
       EXPECT_EQ(f.joint->deceleration.value_or(0.0), 20.0);

@@ -46,6 +46,7 @@ struct Options {
   std::optional<double> deceleration;
   std::string out;
   std::string plot;
+  std::string plot_pair;
   std::string export_swept;
   bool quiet = false;
 };
@@ -118,10 +119,25 @@ void exportSwept(const Checker& checker, const std::string& dir) {
 
 // The three series of the paper's Fig. 9: bodies at the current state, the swept volumes (plain
 // algorithm) and the real-time bound, each as the minimum over all pairs.
+// With `pair_name` ("A,B") the series are that pair's instead of the minimum over all pairs.
+int findPair(const Checker& checker, const std::string& pair_name) {
+  const auto comma = pair_name.find(',');
+  const std::string a = pair_name.substr(0, comma);
+  const std::string b = comma == std::string::npos ? "" : pair_name.substr(comma + 1);
+  const auto& pairs = checker.pairs();
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const std::string& x = checker.model().bodies[pairs[p].body_a].name;
+    const std::string& y = checker.model().bodies[pairs[p].body_b].name;
+    if ((x == a && y == b) || (x == b && y == a)) return static_cast<int>(p);
+  }
+  throw InputError("--plot-pair: '" + pair_name + "' is not a checked pair of bodies (A,B)");
+}
+
 void plot(const Model& model, const CheckerSettings& settings, const Trajectory& trajectory,
-          const std::string& file) {
+          const std::string& file, const std::string& pair_name) {
   Checker plain(model, settings);
   Checker realtime(model, settings);
+  const int pair = pair_name.empty() ? -1 : findPair(plain, pair_name);
   std::ostringstream csv;
   csv.precision(17);
   csv << "t,state,plain,realtime,brake\n";
@@ -131,6 +147,11 @@ void plot(const Model& model, const CheckerSettings& settings, const Trajectory&
     const CycleResult p = plain.cycle(q, qd, CheckMode::kPlain);
     const CycleResult r = realtime.cycle(q, qd, CheckMode::kRealtime);
     const std::vector<double> state = stateDistances(plain, q);
+    if (pair >= 0) {
+      csv << trajectory.time[k] << ',' << state[pair] << ',' << plain.bound(pair) << ','
+          << realtime.bound(pair) << ',' << (r.brake ? 1 : 0) << '\n';
+      continue;
+    }
     const double state_min = state.empty() ? 0.0 : *std::min_element(state.begin(), state.end());
     csv << trajectory.time[k] << ',' << state_min << ',' << p.min_distance << ',' << r.min_distance
         << ',' << (r.brake ? 1 : 0) << '\n';
@@ -140,9 +161,10 @@ void plot(const Model& model, const CheckerSettings& settings, const Trajectory&
   writeFileAtomically(data, csv.str());
   const char* env = std::getenv("SSCH_SCRIPTS_DIR");
   const std::string script = std::string(env ? env : SSCH_SCRIPTS_DIR) + "/plot_distances.py";
+  const std::string title = model.name + (pair_name.empty() ? "" : " " + pair_name);
   writeAtomically(file, [&](const std::filesystem::path& temporary) {
     const std::string command = "/usr/bin/python3 '" + script + "' '" + data.string() + "' '" +
-                                temporary.string() + "' '" + model.name + "'";
+                                temporary.string() + "' '" + title + "'";
     const int status = std::system(command.c_str());
     if (status != 0) throw std::runtime_error("plotting failed: " + command);
   });
@@ -207,7 +229,7 @@ int run(const Options& options) {
     }
     exportSwept(replay, options.export_swept);
   }
-  if (!options.plot.empty()) plot(model, settings, trajectory, options.plot);
+  if (!options.plot.empty()) plot(model, settings, trajectory, options.plot, options.plot_pair);
 
   if (!options.quiet) {
     const CheckerCounts c = checker.counts();
@@ -234,7 +256,7 @@ int run(const Options& options) {
                 *std::max_element(micros.begin(), micros.end()));
     std::printf("%-28s %.0f / %.0f\n", "distance FLOPs med/max", median(flops),
                 *std::max_element(flops.begin(), flops.end()));
-    std::printf("%-28s %llu\n", "sweep FLOPs per cycle",
+    std::printf("%-28s %llu\n", "sweep + eq. 30 FLOPs/cycle",
                 static_cast<unsigned long long>(records.back().result.sweep_flops));
     if (records.size() == 1) {
       std::printf("decision: %s\n",
@@ -268,6 +290,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "per-cycle CSV: t,brake,min_distance,body_a,body_b,flops");
   app.add_option("--plot", o.plot, "PNG of distances over time (paper Fig. 9)");
+  app.add_option("--plot-pair", o.plot_pair, "plot this pair 'A,B' instead of the minimum");
   app.add_option("--export-swept", o.export_swept, "folder for every pair's swept volumes (OBJ)");
   app.add_flag("--quiet", o.quiet, "no summary, no progress bar");
   try {
