@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(ssch_oracle STATIC oracle/exact_distance.cpp oracle/brute_force_distance.cpp)
+add_library(ssch_oracle STATIC oracle/exact_distance.cpp oracle/brute_force_distance.cpp oracle/exact_certificate.cpp)
 target_include_directories(ssch_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL ssch_warnings)
 
@@ -22,6 +22,10 @@ ssch_add_test(volume_test)
 ssch_add_test(support_mesh_test assimp::assimp)
 ssch_add_test(model_json_test)
 ssch_add_test(sample_robot_test assimp::assimp CGAL::CGAL)
+ssch_add_test(intervals_test)
+ssch_add_test(sweep_test)
+ssch_add_test(checker_containment_test)
+ssch_add_test(checker_test)
 
 if(SSCH_BUILD_BENCH)
   add_subdirectory(bench)

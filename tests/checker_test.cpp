@@ -1,0 +1,298 @@
+// The checker on the sample humanoid: structure, the real-time algorithm against the plain one,
+// the FLOP budget, determinism, no allocation in a cycle, and motion safety against densely
+// sampled true braking motions.
+#include "ssch/checker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "ssch/model_json.hpp"
+#include "ssch/trajectory.hpp"
+#include "test_random.hpp"
+
+// Counts every malloc of this process while `g_counting` is set (operator new uses malloc).
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* pointer, std::size_t size);
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+extern "C" void* malloc(std::size_t size) noexcept {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
+  if (g_counting) ++g_allocations;
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, std::size_t size) noexcept {
+  if (g_counting) ++g_allocations;
+  return __libc_realloc(pointer, size);
+}
+
+namespace ssch {
+namespace {
+
+std::filesystem::path dataDir() {
+  const char* root = std::getenv("SSCH_SOURCE_DIR");
+  return std::filesystem::path(root ? root : ".") / "data" / "humanoid";
+}
+
+const Model& humanoid() {
+  static const Model model = readModel(dataDir() / "model.json");
+  return model;
+}
+
+CheckerSettings paperSettings() {
+  CheckerSettings s;  // a_max = a_B = 20 rad/s^2 come from the model, t_L = 10 ms
+  s.intervals.latency = 0.01;
+  s.budget_flops = 55000;
+  return s;
+}
+
+int pairIndex(const Checker& checker, const std::string& a, const std::string& b) {
+  for (std::size_t p = 0; p < checker.pairs().size(); ++p) {
+    const BodyPair& pair = checker.pairs()[p];
+    const std::string& x = checker.model().bodies[pair.body_a].name;
+    const std::string& y = checker.model().bodies[pair.body_b].name;
+    if ((x == a && y == b) || (x == b && y == a)) return static_cast<int>(p);
+  }
+  return -1;
+}
+
+// A smooth random motion of every joint, accelerations well below a_max = 20 rad/s^2.
+struct RandomMotion {
+  explicit RandomMotion(const Kinematics& k, std::uint64_t seed) {
+    test::Random random(seed);
+    for (int j = 0; j < k.jointCount(); ++j) {
+      const Joint& joint = *k.frame(k.jointFrame(j)).joint;
+      const double span = joint.upper - joint.lower;
+      centre.push_back(joint.lower + span * random.uniform(0.3, 0.7));
+      amplitude.push_back(span * random.uniform(0.0, 0.25));
+      omega.push_back(random.uniform(0.5, 3.0));
+      phase.push_back(random.uniform(0, 6.28));
+    }
+  }
+  void at(double t, std::vector<double>& q, std::vector<double>& qd) const {
+    for (std::size_t j = 0; j < centre.size(); ++j) {
+      q[j] = centre[j] + amplitude[j] * std::sin(omega[j] * t + phase[j]);
+      qd[j] = amplitude[j] * omega[j] * std::cos(omega[j] * t + phase[j]);
+    }
+  }
+  std::vector<double> centre, amplitude, omega, phase;
+};
+
+TEST(Checker, CountsAndLcaFramesOfTheHumanoid) {
+  const Checker checker(humanoid(), paperSettings());
+  const CheckerCounts c = checker.counts();
+  EXPECT_EQ(c.bodies, 26);
+  EXPECT_EQ(c.points, 104);
+  EXPECT_EQ(c.pairs, 26 * 25 / 2 - 44);
+  EXPECT_EQ(c.swept_volumes, 192);
+  EXPECT_EQ(c.swept_points, 2752);
+  const int hands = pairIndex(checker, "lHand", "rHand");
+  ASSERT_GE(hands, 0);
+  const BodyPair& pair = checker.pairs()[hands];
+  EXPECT_EQ(checker.kinematics().frame(pair.lca).name, "torso3");
+  EXPECT_EQ(checker.sweptVolumes()[pair.volume_a].frame, pair.lca);
+  EXPECT_EQ(checker.sweptVolumes()[pair.volume_b].frame, pair.lca);
+  // Hand: 8 points, circ1 on Arm6..Arm3, circ2 on Arm2..Arm0 -> 64 points in torso3.
+  EXPECT_EQ(checker.sweptVolumes()[pair.volume_a].count, 64u);
+}
+
+TEST(Checker, FirstRealtimeCycleStartsAllBoundsAtZero) {
+  Checker checker(humanoid(), paperSettings());
+  const std::vector<double> q(checker.kinematics().jointCount(), 0.0);
+  const CycleResult first = checker.cycle(q, q, CheckMode::kRealtime);
+  EXPECT_TRUE(first.brake);
+  EXPECT_LE(first.distance_flops, 55000u);
+  int proven = 0;
+  for (int p = 0; p < static_cast<int>(checker.pairs().size()); ++p) proven += checker.bound(p) > 0;
+  EXPECT_LT(proven, static_cast<int>(checker.pairs().size()));
+  // At standstill the bounds are proven within a few cycles.
+  CycleResult later;
+  for (int cycle = 0; cycle < 40; ++cycle) later = checker.cycle(q, q, CheckMode::kRealtime);
+  EXPECT_FALSE(later.brake);
+}
+
+TEST(Checker, RealtimeBoundNeverExceedsThePlainDistance) {
+  const Model& model = humanoid();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    for (std::uint64_t budget : {10000u, 55000u, 200000u}) {
+      CheckerSettings settings = paperSettings();
+      settings.budget_flops = budget;
+      Checker plain(model, settings);
+      Checker realtime(model, settings);
+      const RandomMotion motion(plain.kinematics(), seed);
+      std::vector<double> q(plain.kinematics().jointCount());
+      std::vector<double> qd(q.size());
+      for (int cycle = 0; cycle < 300; ++cycle) {
+        motion.at(0.01 * cycle, q, qd);
+        const CycleResult p = plain.cycle(q, qd, CheckMode::kPlain);
+        const CycleResult r = realtime.cycle(q, qd, CheckMode::kRealtime);
+        ASSERT_LE(r.distance_flops, budget);
+        ASSERT_LE(r.min_distance, p.min_distance + 1e-12);
+        ASSERT_TRUE(!p.brake || r.brake) << "cycle " << cycle;
+        for (int k = 0; k < static_cast<int>(plain.pairs().size()); ++k) {
+          // The plain bound is within 1e-13 relative of the swept-volume distance.
+          ASSERT_LE(realtime.bound(k), plain.bound(k) * (1 + 1e-12) + 1e-12)
+              << "seed " << seed << " budget " << budget << " cycle " << cycle << " pair " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(Checker, RunsAreDeterministic) {
+  Checker a(humanoid(), paperSettings());
+  Checker b(humanoid(), paperSettings());
+  const RandomMotion motion(a.kinematics(), 9);
+  std::vector<double> q(a.kinematics().jointCount());
+  std::vector<double> qd(q.size());
+  for (int cycle = 0; cycle < 100; ++cycle) {
+    motion.at(0.01 * cycle, q, qd);
+    const CycleResult x = a.cycle(q, qd, CheckMode::kRealtime);
+    const CycleResult y = b.cycle(q, qd, CheckMode::kRealtime);
+    ASSERT_EQ(x.distance_flops, y.distance_flops);
+    ASSERT_EQ(x.min_distance, y.min_distance);
+    ASSERT_EQ(x.min_pair, y.min_pair);
+  }
+}
+
+TEST(Checker, ACycleAllocatesNothing) {
+  for (const CheckMode mode : {CheckMode::kPlain, CheckMode::kRealtime}) {
+    Checker checker(humanoid(), paperSettings());
+    const RandomMotion motion(checker.kinematics(), 4);
+    std::vector<double> q(checker.kinematics().jointCount());
+    std::vector<double> qd(q.size());
+    g_allocations = 0;
+    for (int cycle = 0; cycle < 200; ++cycle) {
+      motion.at(0.01 * cycle, q, qd);
+      g_counting = true;
+      const CycleResult r = checker.cycle(q, qd, mode);
+      g_counting = false;
+      ASSERT_GE(r.min_distance, 0.0);
+    }
+    EXPECT_EQ(g_allocations.load(), 0) << (mode == CheckMode::kPlain ? "plain" : "realtime");
+  }
+}
+
+TEST(Checker, MissingAccelerationIsAClearErrorUnlessDefaulted) {
+  Model model = humanoid();
+  Joint& elbow = *model.frames[Kinematics(model).frameIndex("lArm3")].joint;
+  elbow.acceleration.reset();
+  try {
+    Checker checker(model, paperSettings());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "joint 'lArm3' has no acceleration (a_max) in the model; give one or pass "
+              "--acceleration");
+  }
+  CheckerSettings settings = paperSettings();
+  settings.intervals.default_acceleration = 20.0;
+  EXPECT_NO_THROW(Checker(model, settings));
+}
+
+// The braking motion that cycle k approves: the trajectory runs on for the latency (it is the
+// next cycle that may brake), then every joint decelerates at a_B to standstill. Sampled at 1 ms.
+std::vector<std::vector<double>> brakingMotion(const Trajectory& trajectory, std::size_t k,
+                                               const JointIntervals& intervals) {
+  std::vector<std::vector<double>> samples;
+  const std::size_t next = std::min(k + 1, trajectory.time.size() - 1);
+  const double dt = trajectory.time[next] - trajectory.time[k];
+  const std::size_t joints = trajectory.position[k].size();
+  const int steps = 10;
+  for (int s = 0; s <= steps && dt > 0; ++s) {  // cubic Hermite between the two samples
+    const double u = static_cast<double>(s) / steps;
+    const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
+    const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
+    std::vector<double> q(joints);
+    for (std::size_t j = 0; j < joints; ++j) {
+      q[j] = h00 * trajectory.position[k][j] + h10 * dt * trajectory.velocity[k][j] +
+             h01 * trajectory.position[next][j] + h11 * dt * trajectory.velocity[next][j];
+    }
+    samples.push_back(q);
+  }
+  const std::vector<double>& q1 = trajectory.position[next];
+  const std::vector<double>& v1 = trajectory.velocity[next];
+  double stop = 0.0;
+  for (std::size_t j = 0; j < joints; ++j)
+    stop = std::max(stop, std::abs(v1[j]) / intervals.deceleration(j));
+  for (double tau = 0.001; tau < stop + 0.001; tau += 0.001) {
+    std::vector<double> q(joints);
+    for (std::size_t j = 0; j < joints; ++j) {
+      const double a = intervals.deceleration(j);
+      const double t = std::min(tau, std::abs(v1[j]) / a);
+      q[j] = q1[j] + v1[j] * t - 0.5 * std::copysign(a, v1[j]) * t * t;
+    }
+    samples.push_back(q);
+  }
+  return samples;
+}
+
+// Returns the number of approved cycles.
+int expectNoMissedCollision(const Trajectory& trajectory, double safety, CheckMode mode) {
+  CheckerSettings settings = paperSettings();
+  settings.safety_distance = safety;
+  Checker checker(humanoid(), settings);
+  const JointIntervals intervals(checker.kinematics(), settings.intervals);
+  int approved = 0;
+  int samples = 0;
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    const CycleResult r = checker.cycle(trajectory.position[k], trajectory.velocity[k], mode);
+    if (r.brake) continue;
+    ++approved;
+    for (const std::vector<double>& q : brakingMotion(trajectory, k, intervals)) {
+      ++samples;
+      const std::vector<double> d = stateDistances(checker, q);
+      const double min = *std::min_element(d.begin(), d.end());
+      closest = std::min(closest, min);
+      EXPECT_GT(min, safety) << "cycle " << k << " approved a motion that comes within " << min;
+    }
+  }
+  std::printf("%s, safety %.3f m: approved %d of %zu cycles, %d braking samples, closest %.4f m\n",
+              mode == CheckMode::kPlain ? "plain" : "realtime", safety, approved,
+              trajectory.time.size(), samples, closest);
+  return approved;
+}
+
+TEST(Checker, MotionSafetyOnTheHandsApproach) {
+  const Checker probe(humanoid(), paperSettings());
+  const Trajectory trajectory =
+      readTrajectory(dataDir() / "hands-approach.csv", probe.kinematics());
+  // The wrist links Arm4 and Arm6 are 9.8 mm apart in every pose, so 5 mm is the largest
+  // safety distance that still lets this robot move.
+  for (const double safety : {0.0, 0.005}) {
+    EXPECT_GT(expectNoMissedCollision(trajectory, safety, CheckMode::kPlain), 300);
+    EXPECT_GT(expectNoMissedCollision(trajectory, safety, CheckMode::kRealtime), 300);
+  }
+}
+
+TEST(Checker, MotionSafetyOnRandomMotions) {
+  const Checker probe(humanoid(), paperSettings());
+  int approved = 0;
+  for (std::uint64_t seed : {21u, 22u, 23u, 24u}) {
+    const RandomMotion motion(probe.kinematics(), seed);
+    Trajectory trajectory;
+    std::vector<double> q(probe.kinematics().jointCount());
+    std::vector<double> qd(q.size());
+    for (int k = 0; k < 300; ++k) {
+      motion.at(0.01 * k, q, qd);
+      trajectory.time.push_back(0.01 * k);
+      trajectory.position.push_back(q);
+      trajectory.velocity.push_back(qd);
+    }
+    approved += expectNoMissedCollision(trajectory, 0.0, CheckMode::kRealtime);
+  }
+  EXPECT_GT(approved, 100);
+}
+
+}  // namespace
+}  // namespace ssch
