@@ -30,3 +30,7 @@ ssch_add_test(checker_test)
 if(SSCH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+add_test(NAME cli_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:ssch-check>
+                 $<TARGET_FILE:ssch-info> ${PROJECT_SOURCE_DIR})

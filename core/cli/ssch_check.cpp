@@ -19,6 +19,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "ssch/atomic_file.hpp"
 #include "ssch/checker.hpp"
 #include "ssch/mesh_export.hpp"
@@ -50,30 +51,6 @@ struct Options {
   std::string export_swept;
   bool quiet = false;
 };
-
-std::vector<double> parseList(const std::string& text, std::size_t expected, const char* option) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !std::isfinite(value)) {
-      throw InputError(std::string(option) + ": '" + item + "' is not a finite number");
-    }
-    values.push_back(value);
-  }
-  if (values.size() != expected) {
-    throw InputError(std::string(option) + ": expected " + std::to_string(expected) +
-                     " values (one per independent joint), got " + std::to_string(values.size()));
-  }
-  return values;
-}
 
 struct CycleRecord {
   double t = 0.0;
@@ -197,9 +174,9 @@ int run(const Options& options) {
     trajectory = readTrajectory(options.trajectory, kinematics);
   } else {
     trajectory.time = {0.0};
-    trajectory.position = {parseList(options.q, joints, "--q")};
+    trajectory.position = {cli::parseNumberList(options.q, joints, "--q")};
     trajectory.velocity = {options.qd.empty() ? std::vector<double>(joints, 0.0)
-                                              : parseList(options.qd, joints, "--qd")};
+                                              : cli::parseNumberList(options.qd, joints, "--qd")};
   }
   const CheckMode mode = options.mode == "plain" ? CheckMode::kPlain : CheckMode::kRealtime;
   const bool show_progress =
@@ -280,25 +257,26 @@ int main(int argc, char** argv) {
   app.add_option("--mode", o.mode, "plain (GJK_r to convergence) or realtime (FLOP budget)")
       ->check(CLI::IsMember({"plain", "realtime"}));
   app.add_option("--budget-flops", o.budget_flops, "real-time FLOP budget per cycle");
-  app.add_option("--latency", o.latency, "t_L of eq. 36 [s]")->check(CLI::NonNegativeNumber);
+  app.add_option("--latency", o.latency, "t_L of eq. 36 [s]")
+      ->check(ssch::cli::finiteAtLeastZero());
   app.add_option("--safety-distance", o.safety_distance, "brake at or below this distance [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ssch::cli::finiteAtLeastZero());
   app.add_option("--acceleration", o.acceleration,
                  "a_max for joints the model gives none [rad/s^2]")
-      ->check(CLI::PositiveNumber);
+      ->check(ssch::cli::finiteAtLeastZero(true));
   app.add_option("--deceleration", o.deceleration, "a_B for joints the model gives none [rad/s^2]")
-      ->check(CLI::PositiveNumber);
+      ->check(ssch::cli::finiteAtLeastZero(true));
   app.add_option("--out", o.out, "per-cycle CSV: t,brake,min_distance,body_a,body_b,flops");
   app.add_option("--plot", o.plot, "PNG of distances over time (paper Fig. 9)");
   app.add_option("--plot-pair", o.plot_pair, "plot this pair 'A,B' instead of the minimum");
   app.add_option("--export-swept", o.export_swept, "folder for every pair's swept volumes (OBJ)");
   app.add_flag("--quiet", o.quiet, "no summary, no progress bar");
-  try {
-    app.parse(argc, argv);
-    if (o.q.empty() && o.trajectory.empty()) throw CLI::RequiredError("--q or --trajectory");
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+  if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-check"); code >= 0) {
+    return code;
+  }
+  if (o.q.empty() && o.trajectory.empty()) {
+    std::cerr << "ssch-check: give the state with --q (and --qd) or a --trajectory CSV\n";
+    return 2;
   }
   try {
     return run(o);

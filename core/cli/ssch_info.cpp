@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "ssch/gjk.hpp"
 #include "ssch/kinematics.hpp"
 #include "ssch/mesh_export.hpp"
@@ -22,29 +23,8 @@ namespace {
 using namespace ssch;
 
 std::vector<double> parseConfiguration(const std::string& text, const Kinematics& kinematics) {
-  std::vector<double> q(kinematics.jointCount(), 0.0);
-  if (text.empty()) return q;
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !std::isfinite(value)) {
-      throw InputError("--q: '" + item + "' is not a finite number");
-    }
-    values.push_back(value);
-  }
-  if (values.size() != q.size()) {
-    throw InputError("--q: expected " + std::to_string(q.size()) +
-                     " values (one per independent joint), got " + std::to_string(values.size()));
-  }
-  return values;
+  if (text.empty()) return std::vector<double>(kinematics.jointCount(), 0.0);
+  return cli::parseNumberList(text, kinematics.jointCount(), "--q");
 }
 
 struct PairDistance {
@@ -152,13 +132,11 @@ int main(int argc, char** argv) {
   app.add_option("--q", q_text,
                  "joint values, comma separated, one per independent joint [rad, m]");
   app.add_option("--pairs", pair_count, "how many of the closest pairs to list")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ssch::cli::finiteAtLeastZero());
   app.add_option("--with", with_body, "list only the pairs of this body");
   app.add_option("--export", export_file, "write the bodies at q as one mesh (.stl, .obj, .ply)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return e.get_exit_code() == 0 ? app.exit(e) : (app.exit(e), 2);
+  if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-info"); code >= 0) {
+    return code;
   }
   try {
     return run(model_file, q_text, pair_count, with_body, export_file);

@@ -1,0 +1,77 @@
+// What the command-line tools share: number lists, option validators, and the one-line error
+// convention (exit code 2 for bad input).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ssch/ssch.hpp"
+
+namespace ssch::cli {
+
+/// Parses "1,2.5,-3" into exactly `expected` finite numbers; throws InputError naming `option`.
+inline std::vector<double> parseNumberList(const std::string& text, std::size_t expected,
+                                           const std::string& option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !std::isfinite(value)) {
+      throw InputError(option + ": '" + item + "' is not a finite number");
+    }
+    values.push_back(value);
+  }
+  if (values.size() != expected) {
+    throw InputError(option + ": expected " + std::to_string(expected) +
+                     " values (one per independent joint), got " + std::to_string(values.size()));
+  }
+  return values;
+}
+
+/// A validator for finite numbers >= 0 (or > 0) with a short message.
+inline CLI::Validator finiteAtLeastZero(bool strictly_positive = false) {
+  return CLI::Validator(
+      [strictly_positive](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        const bool ok = used == text.size() && std::isfinite(value) &&
+                        (strictly_positive ? value > 0.0 : value >= 0.0);
+        return ok ? ""
+                  : std::string("expected a finite number ") +
+                        (strictly_positive ? "> 0" : ">= 0") + ", got '" + text + "'";
+      },
+      strictly_positive ? "POSITIVE" : "NONNEGATIVE");
+}
+
+/// Parses the command line; on a usage error prints one line and returns 2, on --help prints the
+/// help and returns 0; returns -1 when the program should go on.
+inline int parseCommandLine(CLI::App& app, int argc, char** argv, const char* program) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  return -1;
+}
+
+}  // namespace ssch::cli
