@@ -4,6 +4,8 @@
 
 #include <limits>
 
+#include "test_random.hpp"
+
 namespace ssch {
 namespace {
 
@@ -36,6 +38,24 @@ TEST(Ssch, SupportPicksTheExtremePointWithLowestIndexOnTies) {
   const Ssch s(points, 0.5);
   EXPECT_TRUE(supportPoint(s.view(), Vec3(0, 2, 0)).isApprox(Vec3(1, 1.5, 0)));
   EXPECT_TRUE(supportPoint(s.view(), Vec3::Zero()).isApprox(Vec3(0, 0, 0)));
+}
+
+TEST(Ssch, SupportIndexEqualsASingleScanIncludingTies) {
+  test::Random random(17);
+  for (int trial = 0; trial < 5000; ++trial) {
+    std::vector<Vec3> points;
+    const int n = random.integer(1, 40);
+    for (int i = 0; i < n; ++i) {
+      // Coarse coordinates make exact ties frequent.
+      points.emplace_back(random.integer(-2, 2), random.integer(-2, 2), random.integer(-2, 2));
+    }
+    const Vec3 direction(random.integer(-1, 1), random.integer(-1, 1), random.integer(-1, 1));
+    std::size_t expected = 0;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      if (points[i].dot(direction) > points[expected].dot(direction)) expected = i;
+    }
+    ASSERT_EQ(supportIndex(points, direction), expected) << "trial " << trial;
+  }
 }
 
 }  // namespace
