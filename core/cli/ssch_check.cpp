@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -70,15 +71,22 @@ std::string pairName(const Checker& checker, int pair, bool first) {
   return checker.model().bodies[first ? p.body_a : p.body_b].name;
 }
 
+// The shortest text that reads back as the same double.
+std::string shortest(double x) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
+  return std::string(buffer, end);
+}
+
 void writeCycles(const Checker& checker, const std::vector<CycleRecord>& records,
                  const std::string& file) {
   std::ostringstream csv;
   csv << "t,brake,min_distance,body_a,body_b,flops\n";
-  csv.precision(17);
   for (const CycleRecord& r : records) {
-    csv << r.t << ',' << (r.result.brake ? 1 : 0) << ',' << r.result.min_distance << ','
-        << pairName(checker, r.result.min_pair, true) << ','
-        << pairName(checker, r.result.min_pair, false) << ',' << r.result.distance_flops << '\n';
+    csv << shortest(r.t) << ',' << (r.result.brake ? 1 : 0) << ','
+        << shortest(r.result.min_distance) << ',' << pairName(checker, r.result.min_pair, true)
+        << ',' << pairName(checker, r.result.min_pair, false) << ',' << r.result.distance_flops
+        << '\n';
   }
   writeFileAtomically(file, csv.str());
 }
