@@ -11,6 +11,11 @@ endif()
 
 option(SSCH_BUILD_TESTS "Build the ctest suite" ON)
 option(SSCH_BUILD_BENCH "Build the Google Benchmark programs in tests/bench" ON)
+option(SSCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SSCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -15,13 +15,16 @@
 #include "test_random.hpp"
 
 // Counts every malloc of this process while `g_counting` is set (operator new uses malloc).
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-extern "C" void* __libc_realloc(void* pointer, std::size_t size);
+// AddressSanitizer owns malloc itself, so the count is only taken in normal builds.
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
+#ifndef __SANITIZE_ADDRESS__
+#define SSCH_COUNT_ALLOCATIONS 1
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* pointer, std::size_t size);
 extern "C" void* malloc(std::size_t size) noexcept {
   if (g_counting) ++g_allocations;
   return __libc_malloc(size);
@@ -34,6 +37,7 @@ extern "C" void* realloc(void* pointer, std::size_t size) noexcept {
   if (g_counting) ++g_allocations;
   return __libc_realloc(pointer, size);
 }
+#endif
 
 namespace ssch {
 namespace {
@@ -165,6 +169,16 @@ TEST(Checker, RunsAreDeterministic) {
 }
 
 TEST(Checker, ACycleAllocatesNothing) {
+#ifndef SSCH_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "allocations are not counted under AddressSanitizer";
+#endif
+  // The counter itself works: one vector is one allocation.
+  g_allocations = 0;
+  g_counting = true;
+  const std::vector<int>* probe = new std::vector<int>(10);
+  g_counting = false;
+  delete probe;
+  ASSERT_EQ(g_allocations.load(), 2);  // the vector object and its buffer
   for (const CheckMode mode : {CheckMode::kPlain, CheckMode::kRealtime}) {
     Checker checker(humanoid(), paperSettings());
     const RandomMotion motion(checker.kinematics(), 4);
