@@ -150,9 +150,9 @@ TEST(Gjk, FlopsAreDeterministicAndWithinTheDocumentedWorstCase) {
   const GjkResult first = gjkDistance({a, 0}, {b, 0});
   const GjkResult second = gjkDistance({a, 0}, {b, 0});
   EXPECT_EQ(first.flops, second.flops);
-  const std::uint64_t per_iteration_worst = 6 * (16 + 8) + 819;
-  const std::uint64_t begin = 6 * (16 + 8) + 3;
-  EXPECT_LE(first.flops, begin + per_iteration_worst * first.iterations);
+  EXPECT_LE(first.flops, gjkWorstCaseBeginFlops(16, 8) +
+                             gjkWorstCaseIterationFlops(16, 8) * first.iterations);
+  EXPECT_EQ(gjkWorstCaseIterationFlops(16, 8), 6u * (16 + 8) + 828);
   EXPECT_GT(first.flops, 6u * (16 + 8) * first.iterations);
 }
 
