@@ -6,9 +6,10 @@
 //   gjkBegin rounding allowance .. 6 (na + nb)
 //   new simplex vertex w ......... 3
 //   support-plane bound .......... 12
-//   closest point on a segment ... 24, triangle 104, tetrahedron 100 (plus the faces it visits)
-// The worst case of one iteration is 6 (na + nb) + 4 x 3 + 12 + 100 + 4 x (104 + 3 x 24)
-// = 6 (na + nb) + 828 (gjkWorstCaseIterationFlops): re-forming four vertices and a degenerate
+//   closest point on a segment ... 24, triangle 128, tetrahedron 196 (plus the faces it visits;
+//                                  both include choosing the best-conditioned base vertex)
+// The worst case of one iteration is 6 (na + nb) + 4 x 3 + 12 + 196 + 4 x (128 + 3 x 24)
+// = 6 (na + nb) + 1020 (gjkWorstCaseIterationFlops): re-forming four vertices and a degenerate
 // tetrahedron that visits all faces and all their edges.
 #include "ssch/gjk.hpp"
 
@@ -24,8 +25,8 @@ constexpr std::uint64_t kFlopsPerAllowancePoint = 6;
 constexpr std::uint64_t kFlopsVertex = 3;
 constexpr std::uint64_t kFlopsBound = 12;
 constexpr std::uint64_t kFlopsSegment = 24;
-constexpr std::uint64_t kFlopsTriangle = 104;
-constexpr std::uint64_t kFlopsTetrahedron = 100;
+constexpr std::uint64_t kFlopsTriangle = 128;
+constexpr std::uint64_t kFlopsTetrahedron = 196;
 // A degenerate tetrahedron visits all four faces, each of which visits all three edges.
 constexpr std::uint64_t kFlopsWorstClosest =
     kFlopsTetrahedron + 4 * (kFlopsTriangle + 3 * kFlopsSegment);
@@ -78,17 +79,28 @@ Closest closestSegment(const Vec3* w, int i0, int i1, std::uint64_t& flops) {
 
 Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& flops) {
   flops += kFlopsTriangle;
-  const int v[3] = {i0, i1, i2};
-  const Vec3 e1 = w[i1] - w[i0];
-  const Vec3 e2 = w[i2] - w[i0];
+  // Edges are taken from the vertex opposite the longest edge (the largest angle): the rounding
+  // of the normal is eps |e1| |e2|, smallest for that vertex, so thin triangles stay accurate.
+  const int corner[3] = {i0, i1, i2};
+  int base = 0;
+  double longest = -1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double opposite = (w[corner[(k + 1) % 3]] - w[corner[(k + 2) % 3]]).squaredNorm();
+    if (opposite > longest) {
+      longest = opposite;
+      base = k;
+    }
+  }
+  const int v[3] = {corner[base], corner[(base + 1) % 3], corner[(base + 2) % 3]};
+  const Vec3 e1 = w[v[1]] - w[v[0]];
+  const Vec3 e2 = w[v[2]] - w[v[0]];
   const Vec3 n = e1.cross(e2);
   const double nn = n.squaredNorm();
   double lambda[3] = {-1.0, -1.0, -1.0};  // degenerate: every edge is searched
-  Vec3 projection = Vec3::Zero();
   if (nn > kDegenerateRatio * kDegenerateRatio * e1.squaredNorm() * e2.squaredNorm()) {
     // Project the origin onto the plane, then take barycentric coordinates from the signed areas
     // of the sub-triangles it spans with each edge.
-    projection = n * (n.dot(w[i0]) / nn);
+    const Vec3 projection = n * (n.dot(w[v[0]]) / nn);
     for (int k = 0; k < 3; ++k) {
       const Vec3 a = w[v[(k + 1) % 3]] - projection;
       const Vec3 b = w[v[(k + 2) % 3]] - projection;
@@ -98,9 +110,9 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
       const double sum = lambda[0] + lambda[1] + lambda[2];
       Closest c;
       c.count = 3;
-      c.vertex = {i0, i1, i2, 0};
+      c.vertex = {v[0], v[1], v[2], 0};
       c.weight = {lambda[0] / sum, lambda[1] / sum, lambda[2] / sum, 0.0};
-      c.point = c.weight[0] * w[i0] + c.weight[1] * w[i1] + c.weight[2] * w[i2];
+      c.point = c.weight[0] * w[v[0]] + c.weight[1] * w[v[1]] + c.weight[2] * w[v[2]];
       c.distance2 = c.point.squaredNorm();
       return c;
     }
@@ -116,19 +128,37 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
 
 Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
   flops += kFlopsTetrahedron;
-  const Vec3 e1 = w[1] - w[0];
-  const Vec3 e2 = w[2] - w[0];
-  const Vec3 e3 = w[3] - w[0];
+  // Edges are taken from the vertex whose three edges have the smallest product of lengths: the
+  // determinant's rounding is eps times that product, so a thin spike (three long, nearly
+  // parallel edges from its apex) is still resolved from one of its short-edged corners.
+  int base = 0;
+  double best_product = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    double product = 1.0;
+    for (int j = 0; j < 4; ++j) {
+      if (j != k) product *= (w[j] - w[k]).squaredNorm();
+    }
+    if (product < best_product) {
+      best_product = product;
+      base = k;
+    }
+  }
+  int other[3];
+  for (int j = 0, m = 0; j < 4; ++j) {
+    if (j != base) other[m++] = j;
+  }
+  const Vec3 e1 = w[other[0]] - w[base];
+  const Vec3 e2 = w[other[1]] - w[base];
+  const Vec3 e3 = w[other[2]] - w[base];
   const double det = e1.dot(e2.cross(e3));
   double lambda[4] = {-1.0, -1.0, -1.0, -1.0};  // degenerate: every face is searched
-  const double scale2 = e1.squaredNorm() * e2.squaredNorm() * e3.squaredNorm();
-  if (det * det > kDegenerateRatio * kDegenerateRatio * scale2) {
-    // Cramer's rule for origin = w0 + mu1 e1 + mu2 e2 + mu3 e3.
-    const Vec3 o = -w[0];
-    lambda[1] = o.dot(e2.cross(e3)) / det;
-    lambda[2] = e1.dot(o.cross(e3)) / det;
-    lambda[3] = e1.dot(e2.cross(o)) / det;
-    lambda[0] = 1.0 - lambda[1] - lambda[2] - lambda[3];
+  if (det * det > kDegenerateRatio * kDegenerateRatio * best_product) {
+    // Cramer's rule for origin = w_base + mu1 e1 + mu2 e2 + mu3 e3.
+    const Vec3 o = -w[base];
+    lambda[other[0]] = o.dot(e2.cross(e3)) / det;
+    lambda[other[1]] = e1.dot(o.cross(e3)) / det;
+    lambda[other[2]] = e1.dot(e2.cross(o)) / det;
+    lambda[base] = 1.0 - lambda[other[0]] - lambda[other[1]] - lambda[other[2]];
     if (lambda[0] >= 0.0 && lambda[1] >= 0.0 && lambda[2] >= 0.0 && lambda[3] >= 0.0) {
       Closest c;  // the origin is inside: the hulls overlap
       c.count = 4;

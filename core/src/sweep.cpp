@@ -14,7 +14,7 @@
 // O (A + (1 / cos(pi / (N+2))) R(2 pi k / (N+2)) (I - A)) p + t.
 //
 // FLOPs: 70 per rotation matrix and 45 per 3x3 product while preparing a joint (once per cycle);
-// per input point 12 (rho) and per output point 18 (one affine map).
+// per input point 19 (|p|^2 and rho) and per output point 18 (one affine map).
 #include "ssch/sweep.hpp"
 
 #include <algorithm>
@@ -29,7 +29,7 @@ using Matrix3 = Eigen::Matrix3d;
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr std::uint64_t kFlopsRotationMatrix = 70;
 constexpr std::uint64_t kFlopsMatrixProduct = 45;
-constexpr std::uint64_t kFlopsRho = 12;
+constexpr std::uint64_t kFlopsRho = 19;
 constexpr std::uint64_t kFlopsAffinePoint = 18;
 
 Matrix3 rotation(const Vec3& axis, double angle) {
@@ -152,22 +152,19 @@ double applySweep(const JointSweep& s, std::span<const Vec3> points, double radi
   double max_rho2 = 0.0;
   for (std::size_t l = 0; l < n; ++l) {
     const Vec3& p = points[l];
-    const double norm2 = p.squaredNorm();
-    const double along = p.dot(s.axis);
-    max_norm2 = std::max(max_norm2, norm2);
-    max_rho2 = std::max(max_rho2, norm2 - along * along);
+    // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel for points near the axis.
+    max_norm2 = std::max(max_norm2, p.squaredNorm());
+    max_rho2 = std::max(max_rho2, (p - p.dot(s.axis) * s.axis).squaredNorm());
     for (int k = 0; k < m; ++k) out[l * m + k] = s.linear[k] * p + s.translation[k];
   }
   flops += n * (kFlopsRho + m * kFlopsAffinePoint);
-  const double rho = std::sqrt(std::max(max_rho2, 0.0));
+  const double rho = std::sqrt(max_rho2);
   const double max_norm = std::sqrt(max_norm2);
   const double radius_out = radius + s.radius_per_rho * rho + s.radius_offset;
   // Rounding allowance: the maps' entries carry a few eps from the rotations and products, the
-  // transforms a few eps |p| more, rho^2 = |p|^2 - (p.a)^2 loses up to eps |p|^2 (hence the
-  // square root term); 32 eps per magnitude covers them, so the output contains the exact swept
-  // volume of the double inputs.
-  return radius_out + 32.0 * kEpsilon * (max_norm + s.translation_norm + radius + radius_out) +
-         s.radius_per_rho * std::sqrt(8.0 * kEpsilon) * max_norm;
+  // transforms and rho a few eps |p| more; 32 eps per magnitude covers them, so the output
+  // contains the exact swept volume of the double inputs (see sweep.hpp).
+  return radius_out + 32.0 * kEpsilon * (max_norm + s.translation_norm + radius + radius_out);
 }
 
 }  // namespace ssch

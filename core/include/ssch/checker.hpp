@@ -13,8 +13,8 @@
 //   4. brake when some bound is <= the safety distance.
 //
 // Real-time FLOP budget: before each GJK step the checker compares the step's worst case
-// (gjk.cpp: 6 (na + nb) + 819 for an iteration, 12 (na + nb) + 815 for starting a pair on new
-// geometry) with what is left, so a cycle never spends more than `budget_flops` on distances.
+// (gjkWorstCaseBeginFlops / gjkWorstCaseIterationFlops in gjk.hpp) with what is left, so a cycle
+// never spends more than `budget_flops` on distances.
 // The sweep and eq. 30-31 cost a fixed amount per cycle that depends only on the model.
 #pragma once
 

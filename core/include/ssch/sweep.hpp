@@ -15,7 +15,7 @@
 // rho for circ1 and circ2, a circumscribed regular (N+2)-gon for circS:N. The number of output
 // points never depends on the interval, so eq. 30 can pair points from cycle to cycle.
 //
-// Rounding: each step adds 32 eps (max |p| + |t| + r) + 4 eps r' to the radius, a bound on the
+// Rounding: each step adds 32 eps (max |p| + max |t| + r + r') to the radius, a bound on the
 // rounding of the rotation matrices, the point transforms and the radius formula, so the output
 // contains the exact swept volume of the double inputs.
 #pragma once
