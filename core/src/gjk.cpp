@@ -6,11 +6,11 @@
 //   gjkBegin rounding allowance .. 6 (na + nb)
 //   new simplex vertex w ......... 3
 //   support-plane bound .......... 12
-//   closest point on a segment ... 24, triangle 128, tetrahedron 196 (plus the faces it visits;
+//   closest point on a segment ... 30, triangle 128, tetrahedron 196 (plus the faces it visits;
 //                                  both include choosing the best-conditioned base vertex)
-// The worst case of one iteration is 6 (na + nb) + 4 x 3 + 12 + 196 + 4 x (128 + 3 x 24)
-// = 6 (na + nb) + 1020 (gjkWorstCaseIterationFlops): re-forming four vertices and a degenerate
-// tetrahedron that visits all faces and all their edges.
+// A degenerate tetrahedron that visits all faces and all their edges costs 196 + 4 x (128 + 3 x
+// 30) = 1068. The worst case of one iteration (gjkWorstCaseIterationFlops) is a stall: two support
+// scans, 12 (na + nb) + 24 + 9, and three tried vertices of 12 + 1068 each, 12 (na + nb) + 3273.
 #include "ssch/gjk.hpp"
 
 #include <algorithm>
@@ -24,7 +24,7 @@ constexpr std::uint64_t kFlopsPerSupportPoint = 6;
 constexpr std::uint64_t kFlopsPerAllowancePoint = 6;
 constexpr std::uint64_t kFlopsVertex = 3;
 constexpr std::uint64_t kFlopsBound = 12;
-constexpr std::uint64_t kFlopsSegment = 24;
+constexpr std::uint64_t kFlopsSegment = 30;
 constexpr std::uint64_t kFlopsTriangle = 128;
 constexpr std::uint64_t kFlopsTetrahedron = 196;
 // A degenerate tetrahedron visits all four faces, each of which visits all three edges.
@@ -60,19 +60,35 @@ void keepCloser(Closest& best, const Closest& candidate) {
   if (candidate.distance2 < best.distance2) best = candidate;
 }
 
+// The closest point is formed from the vertex nearest to it, c = w_ref + sum_k lambda_k (w_k -
+// w_ref): rounding then scales with the (small) distances to that vertex, not with the size of
+// the simplex, which keeps the direction of v accurate when a long, thin simplex passes close to
+// the origin (the next support point, and so GJK's progress, depend on that direction).
+Vec3 combineFrom(const Vec3* w, const Closest& c, int ref) {
+  Vec3 point = w[c.vertex[ref]];
+  for (int k = 0; k < c.count; ++k) {
+    if (k != ref) point += c.weight[k] * (w[c.vertex[k]] - w[c.vertex[ref]]);
+  }
+  return point;
+}
+
 Closest closestSegment(const Vec3* w, int i0, int i1, std::uint64_t& flops) {
   flops += kFlopsSegment;
-  const Vec3 d = w[i1] - w[i0];
+  // Parametrise from the endpoint nearer to the origin (see combineFrom).
+  const bool swap = w[i1].squaredNorm() < w[i0].squaredNorm();
+  const int near = swap ? i1 : i0;
+  const int far = swap ? i0 : i1;
+  const Vec3 d = w[far] - w[near];
   const double dd = d.squaredNorm();
-  if (dd == 0.0) return closestVertex(w, i0);
-  const double t = -w[i0].dot(d) / dd;
-  if (t <= 0.0) return closestVertex(w, i0);
-  if (t >= 1.0) return closestVertex(w, i1);
+  if (dd == 0.0) return closestVertex(w, near);
+  const double t = -w[near].dot(d) / dd;
+  if (t <= 0.0) return closestVertex(w, near);
+  if (t >= 1.0) return closestVertex(w, far);
   Closest c;
   c.count = 2;
-  c.vertex = {i0, i1, 0, 0};
+  c.vertex = {near, far, 0, 0};
   c.weight = {1.0 - t, t, 0.0, 0.0};
-  c.point = (1.0 - t) * w[i0] + t * w[i1];
+  c.point = w[near] + t * d;
   c.distance2 = c.point.squaredNorm();
   return c;
 }
@@ -112,7 +128,8 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
       c.count = 3;
       c.vertex = {v[0], v[1], v[2], 0};
       c.weight = {lambda[0] / sum, lambda[1] / sum, lambda[2] / sum, 0.0};
-      c.point = c.weight[0] * w[v[0]] + c.weight[1] * w[v[1]] + c.weight[2] * w[v[2]];
+      const int ref = static_cast<int>(std::max_element(lambda, lambda + 3) - lambda);
+      c.point = combineFrom(w, c, ref);
       c.distance2 = c.point.squaredNorm();
       return c;
     }
@@ -228,6 +245,52 @@ bool warmStartFits(const GjkState& s, const SschView& a, const SschView& b) {
   return true;
 }
 
+// Index of the largest p . direction among all points but `exclude` (`exclude` itself when it is
+// the only point).
+std::size_t secondSupportIndex(std::span<const Vec3> points, const Vec3& direction,
+                               std::size_t exclude) {
+  std::size_t best = exclude;
+  double best_dot = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double dot = points[i].dot(direction);
+    if (i != exclude && dot > best_dot) {
+      best_dot = dot;
+      best = i;
+    }
+  }
+  return best;
+}
+
+// Adds vertex (va, vb) to the simplex if it is not one already and the closest point of the
+// enlarged simplex is closer to the origin; returns whether it was adopted.
+bool tryVertex(GjkState& s, const SschView& a, const SschView& b, std::uint32_t va,
+               std::uint32_t vb) {
+  for (int k = 0; k < s.simplex_size; ++k) {
+    if (s.index_a[k] == va && s.index_b[k] == vb) return false;
+  }
+  Vec3 w[GjkState::kMaxSimplex];
+  std::uint32_t ia[GjkState::kMaxSimplex];
+  std::uint32_t ib[GjkState::kMaxSimplex];
+  const int size = s.simplex_size + 1;
+  for (int k = 0; k < s.simplex_size; ++k) {
+    ia[k] = s.index_a[k];
+    ib[k] = s.index_b[k];
+    w[k] = a.points[ia[k]] - b.points[ib[k]];
+  }
+  ia[size - 1] = va;
+  ib[size - 1] = vb;
+  w[size - 1] = a.points[va] - b.points[vb];
+  s.flops += kFlopsVertex * size;
+  const Closest c = closestOfSimplex(w, size, s.flops);
+  if (!(c.distance2 < s.closest.squaredNorm())) return false;
+  adoptClosest(s, ia, ib, c);
+  if (c.distance2 == 0.0) {
+    s.hull_lower = 0.0;
+    s.converged = true;  // the origin is in the simplex: the hulls overlap
+  }
+  return true;
+}
+
 }  // namespace
 
 void gjkBegin(GjkState& s, const SschView& a, const SschView& b) {
@@ -278,37 +341,23 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
     s.converged = true;
     return true;
   }
-  for (int k = 0; k < s.simplex_size; ++k) {
-    if (s.index_a[k] == new_a && s.index_b[k] == new_b) {
-      s.converged = true;  // the support point is already a vertex: no progress is possible
-      return true;
-    }
-  }
+  if (tryVertex(s, a, b, new_a, new_b)) return s.converged;
 
-  Vec3 w[GjkState::kMaxSimplex];
-  std::uint32_t ia[GjkState::kMaxSimplex];
-  std::uint32_t ib[GjkState::kMaxSimplex];
-  const int size = s.simplex_size + 1;
-  for (int k = 0; k < s.simplex_size; ++k) {
-    ia[k] = s.index_a[k];
-    ib[k] = s.index_b[k];
-    w[k] = a.points[ia[k]] - b.points[ib[k]];
-  }
-  s.flops += kFlopsVertex * s.simplex_size;
-  ia[size - 1] = new_a;
-  ib[size - 1] = new_b;
-  w[size - 1] = w_new;
-  const Closest c = closestOfSimplex(w, size, s.flops);
-  if (!(c.distance2 < v.squaredNorm())) {
-    s.converged = true;  // rounding stalls the descent; keep the previous simplex
-    return true;
-  }
-  adoptClosest(s, ia, ib, c);
-  if (c.distance2 == 0.0) {
-    s.hull_lower = 0.0;
-    s.converged = true;  // the origin is in the simplex: the hulls overlap
-  }
-  return s.converged;
+  // Rounding stalls the descent: the support point is already a vertex, or adding it does not
+  // bring the simplex closer. v's direction is then only known to rounding (a long simplex passing
+  // near the origin), and a point of A - B that is nearly as good in that direction may still make
+  // progress: try the second-best support point of each set once, better one first.
+  const std::uint32_t alt_a = static_cast<std::uint32_t>(secondSupportIndex(a.points, -v, new_a));
+  const std::uint32_t alt_b = static_cast<std::uint32_t>(secondSupportIndex(b.points, v, new_b));
+  s.flops +=
+      kFlopsPerSupportPoint * (a.points.size() + b.points.size()) + 2 * kFlopsVertex + kFlopsBound;
+  const double via_a = (a.points[alt_a] - b.points[new_b]).dot(v);
+  const double via_b = (a.points[new_a] - b.points[alt_b]).dot(v);
+  const bool a_first = via_a <= via_b;
+  if (tryVertex(s, a, b, a_first ? alt_a : new_a, a_first ? new_b : alt_b)) return s.converged;
+  if (tryVertex(s, a, b, a_first ? new_a : alt_a, a_first ? alt_b : new_b)) return s.converged;
+  s.converged = true;  // no point of A - B improves on the simplex within rounding
+  return true;
 }
 
 double gjkLowerBound(const GjkState& s, double radii) {
@@ -322,8 +371,9 @@ std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb) {
 }
 
 std::uint64_t gjkWorstCaseIterationFlops(std::size_t na, std::size_t nb) {
-  return kFlopsPerSupportPoint * (na + nb) + kFlopsVertex * GjkState::kMaxSimplex + kFlopsBound +
-         kFlopsWorstClosest;
+  // Two support scans (the second-best one on a stall), three tried vertices.
+  return 2 * (kFlopsPerSupportPoint * (na + nb) + kFlopsBound) + 3 * kFlopsVertex +
+         3 * (kFlopsVertex * GjkState::kMaxSimplex + kFlopsWorstClosest);
 }
 
 GjkResult gjkResult(const GjkState& s, const SschView& a, const SschView& b) {
