@@ -86,7 +86,11 @@ Output run(const Joint& j, Interval interval, const Pose& origin, const std::vec
   std::uint64_t flops = 0;
   o.sweep = prepareJointSweep(j, interval, origin, flops);
   o.points.resize(points.size() * o.sweep.count);
-  o.radius = applySweep(o.sweep, points, radius, o.points, flops);
+  double norm = 0.0;
+  for (const Vec3& p : points) norm = std::max(norm, p.norm());
+  const SweepOutput swept = applySweep(o.sweep, points, radius, norm, o.points, flops);
+  o.radius = swept.radius;
+  for (const Vec3& p : o.points) EXPECT_LE(p.norm(), swept.norm_bound);
   EXPECT_EQ(static_cast<int>(o.points.size()),
             static_cast<int>(points.size()) * sweepMultiplier(j.sweep));
   return o;
@@ -309,7 +313,9 @@ TEST(Sweep, FixedOriginTransformsLikeOriginPose) {
     EXPECT_EQ(s.count, 1);
     std::vector<Vec3> out(3);
     std::uint64_t flops = 0;
-    const double r_out = applySweep(s, points, r, out, flops);
+    double norm = 0.0;
+    for (const Vec3& p : points) norm = std::max(norm, p.norm());
+    const double r_out = applySweep(s, points, r, norm, out, flops).radius;
     for (int i = 0; i < 3; ++i) {
       expectNear(out[i], core * points[i], 4 * kEps * (points[i].norm() + origin.xyz.norm()));
     }

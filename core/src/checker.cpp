@@ -99,11 +99,18 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
   }
   previous_points_ = points_;
   previous_radius_.assign(volumes_.size(), 0.0);
+  for (int i = 0; i < body_count; ++i) {
+    double max2 = 0.0;
+    for (const Vec3& p : model_.bodies[i].shape.points()) max2 = std::max(max2, p.squaredNorm());
+    volumes_[body_volumes_[i][0]].norm_bound = (1.0 + 4.0 * kEpsilon) * std::sqrt(max2);
+  }
   for (BodyPair& pair : pairs_) {
     pair.volume_a =
         body_volumes_[pair.body_a][stepsToAncestor(kinematics_, body_frame[pair.body_a], pair.lca)];
     pair.volume_b =
         body_volumes_[pair.body_b][stepsToAncestor(kinematics_, body_frame[pair.body_b], pair.lca)];
+    volumes_[pair.volume_a].used = true;
+    volumes_[pair.volume_b].used = true;
   }
 
   origin_.reserve(kinematics_.frameCount());
@@ -153,9 +160,11 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd,
       const SweptVolume& in = volumes_[chain[k - 1]];
       SweptVolume& out = volumes_[chain[k]];
       // The step from in.frame to its parent (= out.frame): its joint, then its origin.
-      out.radius = applySweep(
+      const SweepOutput swept = applySweep(
           joint_sweeps_[in.frame], std::span<const Vec3>(points_.data() + in.offset, in.count),
-          in.radius, std::span<Vec3>(points_.data() + out.offset, out.count), flops);
+          in.radius, in.norm_bound, std::span<Vec3>(points_.data() + out.offset, out.count), flops);
+      out.radius = swept.radius;
+      out.norm_bound = swept.norm_bound;
     }
   }
 }
@@ -185,7 +194,7 @@ bool Checker::stepPair(int p, std::uint64_t& remaining, CycleResult& result) {
   const std::uint64_t before = begun_[p] == cycle_number_ ? state.flops : 0;
   if (begun_[p] != cycle_number_) {
     if (gjkWorstCaseBeginFlops(a.points.size(), b.points.size()) > remaining) return false;
-    gjkBegin(state, a, b);
+    gjkBegin(state, a, b, volumes_[pair.volume_a].norm_bound, volumes_[pair.volume_b].norm_bound);
     begun_[p] = cycle_number_;
   } else {
     if (gjkWorstCaseIterationFlops(a.points.size(), b.points.size()) > remaining) return false;
@@ -205,7 +214,8 @@ void Checker::runPlain(CycleResult& result) {
     const SschView a = sweptVolume(pairs_[p].volume_a);
     const SschView b = sweptVolume(pairs_[p].volume_b);
     GjkState& state = states_[p];
-    gjkBegin(state, a, b);
+    gjkBegin(state, a, b, volumes_[pairs_[p].volume_a].norm_bound,
+             volumes_[pairs_[p].volume_b].norm_bound);
     while (!gjkIterate(state, a, b, settings_.gjk)) ++result.gjk_iterations;
     begun_[p] = cycle_number_;
     result.distance_flops += state.flops;

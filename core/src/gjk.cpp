@@ -221,8 +221,8 @@ double maxNorm(std::span<const Vec3> points) {
 // w . v / |v| adds a few eps (|a| + |b|) more; 16 eps (Ra + Rb), with R the largest point norm of a
 // set, covers all of it. Subtracting it from the lower bound (and adding it to the upper bound)
 // makes both bounds hold for the exact geometry of the double inputs.
-double roundingAllowance(const SschView& a, const SschView& b) {
-  return 16.0 * kEpsilon * (maxNorm(a.points) + maxNorm(b.points));
+double roundingAllowance(double norm_a, double norm_b) {
+  return 16.0 * kEpsilon * (norm_a + norm_b);
 }
 
 // Replaces the state's simplex by the closest sub-simplex of `w` and updates v and the upper bound.
@@ -293,9 +293,18 @@ bool tryVertex(GjkState& s, const SschView& a, const SschView& b, std::uint32_t 
 
 }  // namespace
 
-void gjkBegin(GjkState& s, const SschView& a, const SschView& b) {
-  s.flops = kFlopsPerAllowancePoint * (a.points.size() + b.points.size());
-  s.allowance = roundingAllowance(a, b);
+void gjkBegin(GjkState& s, const SschView& a, const SschView& b, double norm_bound_a,
+              double norm_bound_b) {
+  s.flops = 0;
+  if (norm_bound_a < 0.0) {
+    norm_bound_a = maxNorm(a.points);
+    s.flops += kFlopsPerAllowancePoint * a.points.size();
+  }
+  if (norm_bound_b < 0.0) {
+    norm_bound_b = maxNorm(b.points);
+    s.flops += kFlopsPerAllowancePoint * b.points.size();
+  }
+  s.allowance = roundingAllowance(norm_bound_a, norm_bound_b);
   s.iterations = 0;
   s.converged = false;
   s.hull_lower = 0.0;

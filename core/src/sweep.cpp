@@ -14,7 +14,7 @@
 // O (A + (1 / cos(pi / (N+2))) R(2 pi k / (N+2)) (I - A)) p + t.
 //
 // FLOPs: 70 per rotation matrix and 45 per 3x3 product while preparing a joint (once per cycle);
-// per input point 19 (|p|^2 and rho) and per output point 18 (one affine map).
+// per input point 14 (rho) and per output point 18 (one affine map).
 #include "ssch/sweep.hpp"
 
 #include <algorithm>
@@ -29,7 +29,7 @@ using Matrix3 = Eigen::Matrix3d;
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr std::uint64_t kFlopsRotationMatrix = 70;
 constexpr std::uint64_t kFlopsMatrixProduct = 45;
-constexpr std::uint64_t kFlopsRho = 19;
+constexpr std::uint64_t kFlopsRho = 14;
 constexpr std::uint64_t kFlopsAffinePoint = 18;
 
 Matrix3 rotation(const Vec3& axis, double angle) {
@@ -40,6 +40,7 @@ void setMap(JointSweep& s, int k, const Pose& origin, const Matrix3& linear, con
   s.linear[k] = origin.linear() * linear;
   s.translation[k] = origin.linear() * shift + origin.translation();
   s.translation_norm = std::max(s.translation_norm, s.translation[k].norm());
+  s.linear_norm = std::max(s.linear_norm, s.linear[k].norm());
 }
 
 }  // namespace
@@ -144,27 +145,29 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
   return s;
 }
 
-double applySweep(const JointSweep& s, std::span<const Vec3> points, double radius,
-                  std::span<Vec3> out, std::uint64_t& flops) {
+SweepOutput applySweep(const JointSweep& s, std::span<const Vec3> points, double radius,
+                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops) {
   const std::size_t n = points.size();
   const int m = s.count;
-  double max_norm2 = 0.0;
   double max_rho2 = 0.0;
   for (std::size_t l = 0; l < n; ++l) {
     const Vec3& p = points[l];
     // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel for points near the axis.
-    max_norm2 = std::max(max_norm2, p.squaredNorm());
     max_rho2 = std::max(max_rho2, (p - p.dot(s.axis) * s.axis).squaredNorm());
     for (int k = 0; k < m; ++k) out[l * m + k] = s.linear[k] * p + s.translation[k];
   }
   flops += n * (kFlopsRho + m * kFlopsAffinePoint);
   const double rho = std::sqrt(max_rho2);
-  const double max_norm = std::sqrt(max_norm2);
   const double radius_out = radius + s.radius_per_rho * rho + s.radius_offset;
+  SweepOutput result;
   // Rounding allowance: the maps' entries carry a few eps from the rotations and products, the
   // transforms and rho a few eps |p| more; 32 eps per magnitude covers them, so the output
   // contains the exact swept volume of the double inputs (see sweep.hpp).
-  return radius_out + 32.0 * kEpsilon * (max_norm + s.translation_norm + radius + radius_out);
+  result.radius =
+      radius_out + 32.0 * kEpsilon * (norm_bound + s.translation_norm + radius + radius_out);
+  // |M p + t| <= |M|_F |p| + |t|; the factor covers the rounding of the bound itself.
+  result.norm_bound = (1.0 + 8.0 * kEpsilon) * (s.linear_norm * norm_bound + s.translation_norm);
+  return result;
 }
 
 }  // namespace ssch

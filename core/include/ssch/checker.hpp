@@ -47,7 +47,9 @@ struct SweptVolume {
   std::uint32_t offset = 0;  ///< first point in the buffer
   std::uint32_t count = 0;
   double radius = 0.0;
-  double change = 0.0;  ///< Delta of eq. 30 against the previous cycle
+  double norm_bound = 0.0;  ///< upper bound on the points' norms (GJK's rounding allowance)
+  double change = 0.0;      ///< Delta of eq. 30 against the previous cycle
+  bool used = false;        ///< some pair is checked with this volume
 };
 
 struct BodyPair {

@@ -60,8 +60,11 @@ struct GjkResult {
 
 /// Starts a query on new or moved geometry. A state that already holds a simplex whose indices fit
 /// the point counts is warm-started from it; otherwise the simplex starts at (0, 0). Resets the
-/// lower bound, the iteration and FLOP counters.
-void gjkBegin(GjkState& state, const SschView& a, const SschView& b);
+/// lower bound, the iteration and FLOP counters. `norm_bound_a` and `norm_bound_b`, when >= 0,
+/// are upper bounds on the largest point norm of each set (for the rounding allowance); a caller
+/// that knows them (the checker computes them while sweeping) saves a pass over both sets.
+void gjkBegin(GjkState& state, const SschView& a, const SschView& b, double norm_bound_a = -1.0,
+              double norm_bound_b = -1.0);
 
 /// One GJK iteration on the geometry given to the last `gjkBegin`. Returns `state.converged`.
 /// Never allocates or throws; does nothing once converged.

@@ -47,6 +47,7 @@ struct JointSweep {
   double radius_per_rho = 0.0;    ///< circ1: sin phi (eq. 24); circ2: (1 - cos phi) / 2 (eq. 25)
   double radius_offset = 0.0;     ///< trans1: |d1 - d0| / 2 (eq. 27)
   double translation_norm = 0.0;  ///< largest |translation|, for the rounding allowance
+  double linear_norm = 0.0;       ///< largest Frobenius norm of the maps (bounds their gain)
   bool full_circle = false;       ///< the interval is too wide for the operator's own formula
 };
 
@@ -57,9 +58,15 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
 /// A fixed frame (eq. 18) as a sweep with one affine map.
 JointSweep prepareFixed(const Pose& origin);
 
-/// Applies the sweep to (points, radius). `out` must hold sweep.count * points.size() points;
-/// output k of point l is out[l * count + k]. Returns the output radius.
-double applySweep(const JointSweep& sweep, std::span<const Vec3> points, double radius,
-                  std::span<Vec3> out, std::uint64_t& flops);
+/// Radius of a swept SSCH, and an upper bound on the norms of its points.
+struct SweepOutput {
+  double radius = 0.0;
+  double norm_bound = 0.0;
+};
+
+/// Applies the sweep to (points, radius), whose largest point norm is at most `norm_bound`.
+/// `out` must hold sweep.count * points.size() points; output k of point l is out[l * count + k].
+SweepOutput applySweep(const JointSweep& sweep, std::span<const Vec3> points, double radius,
+                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops);
 
 }  // namespace ssch
