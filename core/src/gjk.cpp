@@ -21,6 +21,10 @@ namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr std::uint64_t kFlopsPerSupportPoint = 6;
+// A stall (see gjkIterate) is retried with second-best support points only while the bounds are
+// further apart than this many rounding allowances (about 3.5e-10 of the coordinates' size):
+// closer bounds are ordinary convergence, and the retry would cost a third support scan.
+constexpr double kStallRetryGap = 1e3;
 constexpr std::uint64_t kFlopsPerAllowancePoint = 6;
 constexpr std::uint64_t kFlopsVertex = 3;
 constexpr std::uint64_t kFlopsBound = 12;
@@ -351,6 +355,11 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
     return true;
   }
   if (tryVertex(s, a, b, new_a, new_b)) return s.converged;
+  // A stall with bounds this close is ordinary convergence at rounding level.
+  if (s.hull_upper - s.hull_lower <= kStallRetryGap * s.allowance) {
+    s.converged = true;
+    return true;
+  }
 
   // Rounding stalls the descent: the support point is already a vertex, or adding it does not
   // bring the simplex closer. v's direction is then only known to rounding (a long simplex passing
