@@ -1,23 +1,31 @@
-// GJK (ssch/gjk.hpp) against the exact CGAL oracle (oracle/exact_distance.hpp) on >= 100,000
-// seeded random pairs of point sets.
+// GJK (ssch/gjk.hpp) against the exact oracle (oracle/exact_distance.hpp) on 240,000 seeded
+// random pairs of point sets (plus 120,000 warm-started re-queries).
 //
 // Every pair is drawn deterministically (ssch::test::Random: doubles from raw mt19937_64 bits; no
 // <random> distributions, no transcendental functions) from: 1-32 points per set; scales 1e-4,
 // 1e-2, 1, 1e3 m with the sets centred anywhere within 10x the scale of the origin; six point-set
-// families (uniform in a box, on a sphere, flat, collinear, duplicates, tiny clusters); three
-// pair configurations (separated, touching at 1e-12..1e-6 x scale, deeply overlapping); radii 0 or
-// random. For every pair:
+// families (uniform in a box, on a sphere, flat (exactly coplanar on an axis plane, or on a random
+// plane), collinear (exactly, along an axis, or along a random line), exact duplicates, tiny
+// clusters); radii 0 (half of the sets) or random up to 0.5 scale; three pair configurations:
+//   * separated: a plane separates the SSCHs by 1e-3..10 scale;
+//   * touching: SSCH distance +-(1e-12..1e-6) scale (a quarter negative: slight penetration),
+//     made vertex to vertex, or by sliding B along the exact closest direction (any features), or
+//     by a vertex shared exactly (hull distance exactly 0, optionally pushed in);
+//   * overlapping: B centred within 0.3 scale of A's centre (degenerate families may still miss).
+// A quarter of the pairs use a coordinate axis as the separating direction, so exactly flat sets
+// meet face to face. For every pair:
 //   * gjkDistance from a cold start, and the same query driven by hand with gjkBegin/gjkIterate,
 //     with gjkResult checked after every iteration: the lower bound <= the exact SSCH distance and
-//     the upper bound >= it, decided in exact arithmetic by the oracle (not within a tolerance);
-//     likewise the state's hull bounds against the exact hull distance; no NaN; iterations <= cap.
-//   * at the end: converged, and |upper - exact| <= 1e-9 x scale.
-//   * warm start (every kWarmEvery-th pair): both sets moved by a small random rigid motion,
-//     gjkBegin on the converged old state, iterated by hand with the same checks against the
-//     oracle on the moved geometry; a cold query on the moved geometry gives the comparison
-//     iteration count.
-// The pairs are split over several TESTs (seeds) so ctest can run them in parallel. Failures print
-// a reproducer shrunk to a minimal point subset, coordinates with %.17g.
+//     the upper bound >= it, decided in exact arithmetic by the oracle (no tolerance); likewise the
+//     state's hull_lower / hull_upper against the exact hull distance; no NaN; lower <= upper;
+//   * at the end: converged, iterations <= cap, |upper - exact| <= 1e-9 scale, and the witness
+//     points |upper| apart (within 1e-9 scale);
+//   * warm start (every kWarmEvery-th pair): both sets moved by small random rigid motions
+//     (rotation 2e-6..2e-2 rad, shift 1e-6..1e-2 scale), gjkBegin on the converged old state,
+//     iterated by hand with the same checks against the oracle on the moved geometry; a cold query
+//     on the moved geometry gives the iteration count to compare with.
+// The pairs are split over six TESTs (seeds) so ctest can run them in parallel. Each prints its
+// statistics; failures print a reproducer shrunk to a minimal point subset (coordinates %.17g).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,9 +34,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,7 +61,9 @@ constexpr std::array<const char*, kContactCount> kContactNames = {"separated", "
                                                                   "overlapping"};
 
 // ------------------------------------------------------------------------------------------------
-// Sampling
+// Sampling. For determinism across compilers every expression draws at most one random number,
+// unless the draws are the elements of a braced list (evaluated left to right); the order of
+// function arguments and of the operands of + or * is unspecified.
 
 class Sampler {
  public:
@@ -113,15 +121,12 @@ class Sampler {
     p.reserve(static_cast<std::size_t>(n));
     switch (f) {
       case kBox: {
-        const Vec3 half(size * uniform(0.05, 1.0), size * uniform(0.05, 1.0),
-                        size * uniform(0.05, 1.0));
-        for (int i = 0; i < n; ++i)
-          p.push_back(inBox(1.0).cwiseProduct(half));
+        const Vec3 half = size * Vec3{uniform(0.05, 1.0), uniform(0.05, 1.0), uniform(0.05, 1.0)};
+        for (int i = 0; i < n; ++i) p.push_back(inBox(1.0).cwiseProduct(half));
         break;
       }
       case kSphere:
-        for (int i = 0; i < n; ++i)
-          p.push_back(size * onSphere());
+        for (int i = 0; i < n; ++i) p.push_back(size * onSphere());
         break;
       case kFlat:
         if (coin()) {  // exactly coplanar: one coordinate is 0 (stays exact when translated)
@@ -134,21 +139,22 @@ class Sampler {
         } else {  // a random plane (coplanar up to rounding)
           Vec3 e1, e2;
           orthonormalPair(e1, e2);
-          for (int i = 0; i < n; ++i)
-            p.push_back(uniform(-size, size) * e1 + uniform(-size, size) * e2);
+          for (int i = 0; i < n; ++i) {
+            const double x = uniform(-size, size);
+            const double y = uniform(-size, size);
+            p.push_back(x * e1 + y * e2);
+          }
         }
         break;
       case kCollinear: {
         const Vec3 d = coin() ? Vec3::Unit(integer(0, 2)) : onSphere();
-        for (int i = 0; i < n; ++i)
-          p.push_back(uniform(-size, size) * d);
+        for (int i = 0; i < n; ++i) p.push_back(uniform(-size, size) * d);
         break;
       }
       case kDuplicates: {  // 1-4 distinct points, each repeated (exact copies)
         const int distinct = integer(1, std::min(4, n));
         Points base;
-        for (int i = 0; i < distinct; ++i)
-          base.push_back(inBox(size));
+        for (int i = 0; i < distinct; ++i) base.push_back(inBox(size));
         for (int i = 0; i < n; ++i) {
           p.push_back(i < distinct ? base[static_cast<std::size_t>(i)]
                                    : base[static_cast<std::size_t>(integer(0, distinct - 1))]);
@@ -160,11 +166,11 @@ class Sampler {
       case kClusters: {  // 1-3 clusters of radius 1e-12..1e-6 x size
         const int clusters = integer(1, 3);
         Points centre;
-        for (int i = 0; i < clusters; ++i)
-          centre.push_back(inBox(size));
+        for (int i = 0; i < clusters; ++i) centre.push_back(inBox(size));
         const double spread = size * logUniform(-12, -6);
         for (int i = 0; i < n; ++i) {
-          p.push_back(centre[static_cast<std::size_t>(integer(0, clusters - 1))] + inBox(spread));
+          const Vec3& at = centre[static_cast<std::size_t>(integer(0, clusters - 1))];
+          p.push_back(at + inBox(spread));
         }
         break;
       }
@@ -181,20 +187,17 @@ class Sampler {
 Points translated(const Points& p, const Vec3& t) {
   Points r;
   r.reserve(p.size());
-  for (const Vec3& x : p)
-    r.push_back(x + t);
+  for (const Vec3& x : p) r.push_back(x + t);
   return r;
 }
 
 Points rigidlyMoved(const Points& p, const Eigen::Matrix3d& rotation, const Vec3& translation) {
   Vec3 centre = Vec3::Zero();
-  for (const Vec3& x : p)
-    centre += x;
+  for (const Vec3& x : p) centre += x;
   centre /= static_cast<double>(p.size());
   Points r;
   r.reserve(p.size());
-  for (const Vec3& x : p)
-    r.push_back(centre + rotation * (x - centre) + translation);
+  for (const Vec3& x : p) r.push_back(centre + rotation * (x - centre) + translation);
   return r;
 }
 
@@ -217,8 +220,7 @@ struct Case {
 std::size_t argmaxDot(const Points& p, const Vec3& u) {
   std::size_t best = 0;
   for (std::size_t i = 1; i < p.size(); ++i) {
-    if (p[i].dot(u) > p[best].dot(u))
-      best = i;
+    if (p[i].dot(u) > p[best].dot(u)) best = i;
   }
   return best;
 }
@@ -238,12 +240,23 @@ Case makeCase(Sampler& s, Contact contact, bool warm) {
   c.a = translated(s.family(c.fa, na, scale * s.uniform(0.2, 1.0)), centre_a);
   const Points b_local = s.family(c.fb, nb, scale * s.uniform(0.2, 1.0));
 
-  const Vec3 u = s.onSphere();
+  // The separating direction: random, or (a quarter of the pairs) a coordinate axis, so that
+  // exactly flat sets can meet face to face.
+  Vec3 u;
+  if (s.integer(0, 3) == 0) {
+    const double side = s.coin() ? 1.0 : -1.0;
+    u = side * Vec3::Unit(s.integer(0, 2));
+  } else {
+    u = s.onSphere();
+  }
   Vec3 e1, e2;
   s.orthonormalPair(e1, e2);
-  const Vec3 lateral_dir = (e1 - e1.dot(u) * u).normalized();
-  const double top_a = c.a[argmaxDot(c.a, u)].dot(u);
-  const double bottom_b = b_local[argmaxDot(b_local, -u)].dot(u);
+  Vec3 lateral_dir = e1 - e1.dot(u) * u;
+  lateral_dir.normalize();
+  const std::size_t tip_a = argmaxDot(c.a, u);
+  const std::size_t tip_b = argmaxDot(b_local, -u);
+  const double top_a = c.a[tip_a].dot(u);
+  const double bottom_b = b_local[tip_b].dot(u);
   switch (contact) {
     case kSeparated: {  // a plane with normal u separates the SSCHs by gap >= 1e-3 scale
       const double gap = scale * s.logUniform(-3, 1);
@@ -252,14 +265,15 @@ Case makeCase(Sampler& s, Contact contact, bool warm) {
       break;
     }
     case kTouching: {  // SSCH distance +-(1e-12..1e-6) scale (negative: a slight overlap)
-      const double delta = (s.coin() ? 1.0 : -1.0) * scale * s.logUniform(-12, -6);
+      const double side = s.integer(0, 3) == 0 ? -1.0 : 1.0;
+      const double delta = side * scale * s.logUniform(-12, -6);
       const double target = c.ra + c.rb + delta;  // wanted hull distance
-      if (s.coin() || target <= 0.0) {
+      const int draw = s.integer(0, 5);
+      const int mode = draw < 4 ? draw / 2 : draw - 2;  // 0, 1: 1/3 each; 2, 3: 1/6 each
+      if (mode == 0 || (mode == 1 && target <= 0.0)) {
         // Vertex-vertex: the extreme points in +-u are put at distance `target` along u.
-        const Vec3 tip_a = c.a[argmaxDot(c.a, u)];
-        const Vec3 tip_b = b_local[argmaxDot(b_local, -u)];
-        c.b = translated(b_local, tip_a - tip_b + target * u);
-      } else {
+        c.b = translated(b_local, c.a[tip_a] - b_local[tip_b] + target * u);
+      } else if (mode == 1) {
         // Any features: place B apart with a lateral offset, then slide it along the exact
         // closest direction until the hull distance is `target`.
         const Vec3 lateral = scale * s.uniform(-1.0, 1.0) * lateral_dir;
@@ -269,6 +283,16 @@ Case makeCase(Sampler& s, Contact contact, bool warm) {
         const Vec3 diff = d0.closest_b - d0.closest_a;
         const Vec3 n = diff.norm() > 0.0 ? Vec3(diff.normalized()) : u;
         c.b = translated(b0, -(d0.nearest - target) * n);
+      } else {
+        // A shared vertex: the hulls touch exactly (hull distance exactly 0) at A's extreme
+        // point in u, or (mode 3) B is also pushed into A by |delta|.
+        c.b = translated(b_local, c.a[tip_a] - b_local[tip_b]);
+        c.b[tip_b] = c.a[tip_a];
+        if (mode == 3) {
+          for (std::size_t i = 0; i < c.b.size(); ++i) {
+            if (i != tip_b) c.b[i] -= std::abs(delta) * u;
+          }
+        }
       }
       break;
     }
@@ -282,8 +306,10 @@ Case makeCase(Sampler& s, Contact contact, bool warm) {
   if (warm) {
     c.rot_a = s.smallRotation(s.logUniform(-6, -2));
     c.rot_b = s.smallRotation(s.logUniform(-6, -2));
-    c.shift_a = scale * s.logUniform(-6, -2) * s.onSphere();
-    c.shift_b = scale * s.logUniform(-6, -2) * s.onSphere();
+    const double shift_a = scale * s.logUniform(-6, -2);
+    c.shift_a = shift_a * s.onSphere();
+    const double shift_b = scale * s.logUniform(-6, -2);
+    c.shift_b = shift_b * s.onSphere();
   }
   return c;
 }
@@ -301,11 +327,12 @@ void applyMotion(Case& c) {
 struct Stats {
   long pairs = 0;
   std::array<long, kFamilyCount> family{};
-  std::array<long, kContactCount> contact{};
   long hull_queries = 0;        // radii both 0
   double max_error_hull = 0.0;  // max |upper - exact| / scale, radii 0
   double max_error_ssch = 0.0;  // same, radii subtracted (any radii)
   double max_gap = 0.0;         // max (upper - lower) / scale at the end
+  std::string worst_error;      // the pair of max_error_ssch
+  std::string worst_gap;        // the pair of max_gap
   int max_iterations = 0;
   long sum_iterations_cold = 0;
   long cold_queries = 0;
@@ -314,6 +341,9 @@ struct Stats {
   long sum_iterations_cold_moved = 0;  // cold queries on the same moved geometry
   long not_converged = 0;
   long failures = 0;
+  std::array<long, kFamilyCount> family_failures{};
+  // Exact SSCH distance / scale of the cold queries: 0, (0, 1e-9], (1e-9, 1e-6], above 1e-6.
+  std::array<long, 4> distance_class{};
   long bound_checks = 0;  // exact per-iteration bound checks made
   double oracle_seconds = 0.0;
   double gjk_seconds = 0.0;
@@ -323,17 +353,29 @@ bool finite(const Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
+/// One line about a pair, for the statistics.
+std::string summary(const Case& c, const oracle::HullDistance& exact, const char* label) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "%s, %s vs %s, %zu + %zu points, scale %g, hull distance %.3g scale, radii %.3g "
+                "%.3g scale, %s",
+                kContactNames[c.contact], kFamilyNames[c.fa], kFamilyNames[c.fb], c.a.size(),
+                c.b.size(), c.scale, exact.nearest / c.scale, c.ra / c.scale, c.rb / c.scale,
+                label);
+  return buf;
+}
+
 struct Checker {
   const oracle::HullDistance& exact;
   double ra, rb, scale;
+  const Case& kase;
   const char* label;
   Stats* stats;        // receives the statistics of `finished`; may be null
   long* bound_checks;  // counts `bounds` calls; may be null
   std::string failure;
 
   void fail(const std::string& what, int iteration, double value) {
-    if (!failure.empty())
-      return;
+    if (!failure.empty()) return;
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s: %s (iteration %d, value %.17g, exact hull %.17g)", label,
                   what.c_str(), iteration, value, exact.nearest);
@@ -345,17 +387,14 @@ struct Checker {
 
   /// Exact bound checks; any state and result of the pair.
   void bounds(const GjkState& st, const GjkResult& r, int iteration) {
-    if (bound_checks)
-      ++*bound_checks;
+    if (bound_checks) ++*bound_checks;
     if (std::isnan(r.lower) || std::isnan(r.upper) || std::isnan(st.hull_lower) ||
         std::isnan(st.hull_upper)) {
       fail("NaN bound", iteration, r.lower);
       return;
     }
-    if (r.lower < 0.0)
-      fail("lower < 0", iteration, r.lower);
-    if (r.lower > r.upper)
-      fail("lower > upper", iteration, r.lower);
+    if (r.lower < 0.0) fail("lower < 0", iteration, r.lower);
+    if (r.lower > r.upper) fail("lower > upper", iteration, r.lower);
     // lower <= max(0, d - ra - rb): trivially when lower <= 0, else lower + ra + rb <= d.
     if (r.lower > 0.0 && exact.compareSum({r.lower, ra, rb}) > 0) {
       fail("SSCH lower bound above the exact distance", iteration, r.lower);
@@ -377,25 +416,29 @@ struct Checker {
     if (!finite(r.closest_a) || !finite(r.closest_b) || !std::isfinite(r.upper)) {
       fail("non-finite result", r.iterations, r.upper);
     }
-    if (r.iterations > settings.max_iterations)
-      fail("iterations above the cap", r.iterations, 0);
-    if (!r.converged)
-      fail("not converged", r.iterations, r.upper - r.lower);
+    if (r.iterations > settings.max_iterations) fail("iterations above the cap", r.iterations, 0);
+    if (!r.converged) fail("not converged", r.iterations, r.upper - r.lower);
     const double error = std::abs(r.upper - sschDistance()) / scale;
-    if (!(error <= kAccuracy))
-      fail("upper bound not within 1e-9 scale", r.iterations, r.upper);
+    if (!(error <= kAccuracy)) fail("upper bound not within 1e-9 scale", r.iterations, r.upper);
     const double witness = (r.closest_b - r.closest_a).norm();
     if (!(std::abs(witness - r.upper) <= kAccuracy * scale)) {
       fail("witness points not |upper| apart", r.iterations, witness);
     }
     if (stats) {
-      if (ra == 0.0 && rb == 0.0)
+      if (ra == 0.0 && rb == 0.0) {
         stats->max_error_hull = std::max(stats->max_error_hull, error);
-      stats->max_error_ssch = std::max(stats->max_error_ssch, error);
-      stats->max_gap = std::max(stats->max_gap, (r.upper - r.lower) / scale);
+      }
+      if (error > stats->max_error_ssch) {
+        stats->max_error_ssch = error;
+        stats->worst_error = summary(kase, exact, label);
+      }
+      const double gap = (r.upper - r.lower) / scale;
+      if (gap > stats->max_gap) {
+        stats->max_gap = gap;
+        stats->worst_gap = summary(kase, exact, label);
+      }
       stats->max_iterations = std::max(stats->max_iterations, r.iterations);
-      if (!r.converged)
-        ++stats->not_converged;
+      if (!r.converged) ++stats->not_converged;
     }
   }
 };
@@ -432,18 +475,15 @@ std::string checkCase(const Case& c, Stats* stats) {
   const SschView vb{c.b, c.rb};
   auto t0 = std::chrono::steady_clock::now();
   const oracle::HullDistance exact = oracle::exactHullDistanceDetail(c.a, c.b);
-  if (stats)
-    stats->oracle_seconds += seconds(t0);
+  if (stats) stats->oracle_seconds += seconds(t0);
 
   // gjkDistance from a cold start (the statistics are taken from it).
-  Checker check{exact, c.ra, c.rb, c.scale, "cold gjkDistance", stats, bound_checks, {}};
+  Checker check{exact, c.ra, c.rb, c.scale, c, "cold gjkDistance", stats, bound_checks, {}};
   t0 = std::chrono::steady_clock::now();
   const GjkResult direct = gjkDistance(va, vb, settings);
-  if (stats)
-    stats->gjk_seconds += seconds(t0);
+  if (stats) stats->gjk_seconds += seconds(t0);
   check.finished(direct, settings);
-  if (!check.failure.empty())
-    return check.failure;
+  if (!check.failure.empty()) return check.failure;
 
   // The same query by hand, every iteration checked.
   check.label = "cold gjkBegin/gjkIterate";
@@ -451,34 +491,35 @@ std::string checkCase(const Case& c, Stats* stats) {
   GjkState st;
   const GjkResult cold = drive(st, va, vb, settings, check);
   check.finished(cold, settings);
-  if (!check.failure.empty())
-    return check.failure;
+  if (!check.failure.empty()) return check.failure;
   if (stats) {
     stats->sum_iterations_cold += direct.iterations;
     ++stats->cold_queries;
+    // The class of the exact SSCH distance, decided exactly: is d - ra - rb > t scale?
+    int cls = 0;
+    for (const double t : {0.0, 1e-9, 1e-6}) {
+      if (exact.compareSum({t * c.scale, c.ra, c.rb}) < 0) ++cls;
+    }
+    ++stats->distance_class[static_cast<std::size_t>(cls)];
   }
-  if (!c.warm)
-    return {};
+  if (!c.warm) return {};
 
   // Warm start on the moved geometry from the converged state, every iteration checked.
   const SschView wa{c.a_moved, c.ra};
   const SschView wb{c.b_moved, c.rb};
   t0 = std::chrono::steady_clock::now();
   const oracle::HullDistance moved = oracle::exactHullDistanceDetail(c.a_moved, c.b_moved);
-  if (stats)
-    stats->oracle_seconds += seconds(t0);
-  Checker warm_check{moved, c.ra, c.rb, c.scale, "warm start", stats, bound_checks, {}};
+  if (stats) stats->oracle_seconds += seconds(t0);
+  Checker warm_check{moved, c.ra, c.rb, c.scale, c, "warm start", stats, bound_checks, {}};
   const GjkResult warm = drive(st, wa, wb, settings, warm_check);
   warm_check.finished(warm, settings);
-  if (!warm_check.failure.empty())
-    return warm_check.failure;
+  if (!warm_check.failure.empty()) return warm_check.failure;
   // Cold on the moved geometry, for the iteration comparison.
   warm_check.label = "cold on the moved geometry";
   warm_check.stats = nullptr;
   const GjkResult cold_moved = gjkDistance(wa, wb, settings);
   warm_check.finished(cold_moved, settings);
-  if (!warm_check.failure.empty())
-    return warm_check.failure;
+  if (!warm_check.failure.empty()) return warm_check.failure;
   if (stats) {
     ++stats->warm_queries;
     stats->sum_iterations_warm += warm.iterations;
@@ -546,25 +587,14 @@ void runCampaign(Contact contact, std::uint64_t seed, int pairs) {
     ++stats.pairs;
     ++stats.family[c.fa];
     ++stats.family[c.fb];
-    ++stats.contact[c.contact];
-    if (c.ra == 0.0 && c.rb == 0.0)
-      ++stats.hull_queries;
+    if (c.ra == 0.0 && c.rb == 0.0) ++stats.hull_queries;
     std::string failure;
     try {
-      const double before = stats.oracle_seconds;
-      if (std::getenv("GJK_DEBUG") && k == std::atoi(std::getenv("GJK_DEBUG"))) {  // DEBUG
-        std::fprintf(stderr, "%s%s%s%s", describe("A", c.a, c.ra).c_str(),
-                     describe("B", c.b, c.rb).c_str(), describe("A2", c.a_moved, c.ra).c_str(),
-                     describe("B2", c.b_moved, c.rb).c_str());
-      }
       failure = checkCase(c, &stats);
-      if (stats.oracle_seconds - before > 0.05) {  // DEBUG
-        std::fprintf(stderr, "slow oracle %.3f s: pair %d %s %s vs %s n %zu %zu scale %g\n",
-                     stats.oracle_seconds - before, k, kContactNames[c.contact],
-                     kFamilyNames[c.fa], kFamilyNames[c.fb], c.a.size(), c.b.size(), c.scale);
-      }
     } catch (const std::exception& e) {  // an oracle error: report the case as it is
       ++stats.failures;
+      ++stats.family_failures[c.fa];
+      ++stats.family_failures[c.fb];
       ADD_FAILURE() << "exception " << e.what() << " on\n"
                     << describe("A", c.a, c.ra) << describe("B", c.b, c.rb)
                     << (c.warm ? describe("A moved", c.a_moved, c.ra) +
@@ -574,6 +604,8 @@ void runCampaign(Contact contact, std::uint64_t seed, int pairs) {
     }
     if (!failure.empty()) {
       ++stats.failures;
+      ++stats.family_failures[c.fa];
+      ++stats.family_failures[c.fb];
       if (reproducers < kMaxReproducers) {
         ++reproducers;
         reportFailure(c);
@@ -587,13 +619,19 @@ void runCampaign(Contact contact, std::uint64_t seed, int pairs) {
       "(oracle %.1f s, gjk %.3f s)\n",
       kContactNames[contact], static_cast<unsigned long long>(seed), stats.pairs,
       stats.hull_queries, total, stats.oracle_seconds, stats.gjk_seconds);
+  std::printf(
+      "[gjk_exact]   exact SSCH distance / scale: 0: %ld, (0, 1e-9]: %ld, (1e-9, 1e-6]: %ld, "
+      "> 1e-6: %ld\n",
+      stats.distance_class[0], stats.distance_class[1], stats.distance_class[2],
+      stats.distance_class[3]);
   std::printf("[gjk_exact]   sets per family:");
-  for (int f = 0; f < kFamilyCount; ++f)
-    std::printf(" %s %ld", kFamilyNames[f], stats.family[f]);
+  for (int f = 0; f < kFamilyCount; ++f) std::printf(" %s %ld", kFamilyNames[f], stats.family[f]);
   std::printf(
       "\n[gjk_exact]   max |upper - exact| / scale: hull (r = 0) %.3g, SSCH %.3g; "
       "max (upper - lower) / scale %.3g\n",
       stats.max_error_hull, stats.max_error_ssch, stats.max_gap);
+  std::printf("[gjk_exact]   max error at: %s\n[gjk_exact]   max gap at: %s\n",
+              stats.worst_error.c_str(), stats.worst_gap.c_str());
   std::printf(
       "[gjk_exact]   iterations: max %d, mean cold %.3f; warm start %ld queries: mean "
       "warm %.3f vs cold %.3f on the same geometry\n",
@@ -609,12 +647,19 @@ void runCampaign(Contact contact, std::uint64_t seed, int pairs) {
       "[gjk_exact]   exact per-iteration bound checks %ld, not converged %ld, failing "
       "pairs %ld\n",
       stats.bound_checks, stats.not_converged, stats.failures);
+  if (stats.failures > 0) {
+    std::printf("[gjk_exact]   sets of failing pairs per family:");
+    for (int f = 0; f < kFamilyCount; ++f) {
+      std::printf(" %s %ld", kFamilyNames[f], stats.family_failures[f]);
+    }
+    std::printf("\n");
+  }
   EXPECT_EQ(stats.failures, 0);
   EXPECT_EQ(stats.pairs, pairs);
 }
 
-// 6 x 17,000 = 102,000 pairs.
-constexpr int kPairsPerTest = 17000;
+// 6 x 40,000 = 240,000 pairs (each TEST about 3-4 s in Release).
+constexpr int kPairsPerTest = 40000;
 
 TEST(GjkExact, Separated1) {
   runCampaign(kSeparated, 0x5eed0001, kPairsPerTest);

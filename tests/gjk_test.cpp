@@ -152,7 +152,7 @@ TEST(Gjk, FlopsAreDeterministicAndWithinTheDocumentedWorstCase) {
   EXPECT_EQ(first.flops, second.flops);
   EXPECT_LE(first.flops, gjkWorstCaseBeginFlops(16, 8) +
                              gjkWorstCaseIterationFlops(16, 8) * first.iterations);
-  EXPECT_EQ(gjkWorstCaseIterationFlops(16, 8), 12u * (16 + 8) + 3273);
+  EXPECT_EQ(gjkWorstCaseIterationFlops(16, 8), 12u * (16 + 8) + 9753);
   EXPECT_GT(first.flops, 6u * (16 + 8) * first.iterations);
 }
 

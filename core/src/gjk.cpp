@@ -10,7 +10,7 @@
 //                                  both include choosing the best-conditioned base vertex)
 // A degenerate tetrahedron that visits all faces and all their edges costs 196 + 4 x (128 + 3 x
 // 30) = 1068. The worst case of one iteration (gjkWorstCaseIterationFlops) is a stall: two support
-// scans, 12 (na + nb) + 24 + 9, and three tried vertices of 12 + 1068 each, 12 (na + nb) + 3273.
+// scans, 12 (na + nb) + 24 + 9, and nine tried vertices of 12 + 1068 each, 12 (na + nb) + 9753.
 #include "ssch/gjk.hpp"
 
 #include <algorithm>
@@ -64,21 +64,13 @@ void keepCloser(Closest& best, const Closest& candidate) {
   if (candidate.distance2 < best.distance2) best = candidate;
 }
 
-// The closest point is formed from the vertex nearest to it, c = w_ref + sum_k lambda_k (w_k -
-// w_ref): rounding then scales with the (small) distances to that vertex, not with the size of
-// the simplex, which keeps the direction of v accurate when a long, thin simplex passes close to
-// the origin (the next support point, and so GJK's progress, depend on that direction).
-Vec3 combineFrom(const Vec3* w, const Closest& c, int ref) {
-  Vec3 point = w[c.vertex[ref]];
-  for (int k = 0; k < c.count; ++k) {
-    if (k != ref) point += c.weight[k] * (w[c.vertex[k]] - w[c.vertex[ref]]);
-  }
-  return point;
-}
-
+// Closest points are formed from the vertex nearest to the origin (segments) or as the projection
+// itself (triangles): rounding then scales with the small distances near the origin, not with the
+// size of the simplex, which keeps the direction of v accurate when a long, thin simplex passes
+// close to the origin (the next support point, and so GJK's progress, depend on that direction).
 Closest closestSegment(const Vec3* w, int i0, int i1, std::uint64_t& flops) {
   flops += kFlopsSegment;
-  // Parametrise from the endpoint nearer to the origin (see combineFrom).
+  // Parametrise from the endpoint nearer to the origin (see above).
   const bool swap = w[i1].squaredNorm() < w[i0].squaredNorm();
   const int near = swap ? i1 : i0;
   const int far = swap ? i0 : i1;
@@ -132,8 +124,10 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
       c.count = 3;
       c.vertex = {v[0], v[1], v[2], 0};
       c.weight = {lambda[0] / sum, lambda[1] / sum, lambda[2] / sum, 0.0};
-      const int ref = static_cast<int>(std::max_element(lambda, lambda + 3) - lambda);
-      c.point = combineFrom(w, c, ref);
+      // The projection itself, not sum lambda_k w_k: inside a long, thin triangle the weights
+      // carry rounding of eps |w|^2 / |n|, which the combination would turn into an error of v's
+      // direction, while the projection is exact along the normal up to eps of its own length.
+      c.point = projection;
       c.distance2 = c.point.squaredNorm();
       return c;
     }
@@ -374,6 +368,16 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
   const bool a_first = via_a <= via_b;
   if (tryVertex(s, a, b, a_first ? alt_a : new_a, a_first ? new_b : alt_b)) return s.converged;
   if (tryVertex(s, a, b, a_first ? new_a : alt_a, a_first ? alt_b : new_b)) return s.converged;
+  // Then the support point of one set paired with the simplex's points of the other.
+  const int size = s.simplex_size;
+  std::uint32_t old_a[GjkState::kMaxSimplex];
+  std::uint32_t old_b[GjkState::kMaxSimplex];
+  std::copy(s.index_a.begin(), s.index_a.begin() + size, old_a);
+  std::copy(s.index_b.begin(), s.index_b.begin() + size, old_b);
+  for (int k = 0; k < size; ++k) {
+    if (tryVertex(s, a, b, new_a, old_b[k])) return s.converged;
+    if (tryVertex(s, a, b, old_a[k], new_b)) return s.converged;
+  }
   s.converged = true;  // no point of A - B improves on the simplex within rounding
   return true;
 }
@@ -389,9 +393,10 @@ std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb) {
 }
 
 std::uint64_t gjkWorstCaseIterationFlops(std::size_t na, std::size_t nb) {
-  // Two support scans (the second-best one on a stall), three tried vertices.
+  // Two support scans (the second-best one on a stall) and nine tried vertices: the support
+  // point, two second-best pairings, and both cross pairings with each of three simplex vertices.
   return 2 * (kFlopsPerSupportPoint * (na + nb) + kFlopsBound) + 3 * kFlopsVertex +
-         3 * (kFlopsVertex * GjkState::kMaxSimplex + kFlopsWorstClosest);
+         9 * (kFlopsVertex * GjkState::kMaxSimplex + kFlopsWorstClosest);
 }
 
 GjkResult gjkResult(const GjkState& s, const SschView& a, const SschView& b) {

@@ -23,11 +23,12 @@
 //     b_jk) with w_k >= 0, sum w_k = 1, so v is in conv(A - B) = conv A - conv B and
 //     d <= |v|; and every x in A - B has v.x >= v.v, so every x in conv(A - B) does, so
 //     |x| |v| >= v.v and d >= |v|. (v = 0 needs only the first half.) So d^2 = v.v exactly.
-//  4. Fallback, should exact GJK not finish in kMaxExactSteps (never seen): CGAL's exact QP
-//     solver (CGAL::solve_quadratic_program over Gmpzf, Bland pricing so it cannot cycle) on
-//     the distance QP, certified the same way. (CGAL::Polytope_distance_d is not used: with its
-//     fixed Dantzig pricing it looped forever on input with repeated points, and its "fast exact"
-//     variant with double pricing returned non-optimal results on nearly collinear input.)
+//  4. Fallback, should exact GJK not finish in kMaxExactSteps (not seen in validation): CGAL's
+//     exact QP solver (CGAL::solve_quadratic_program over Gmpzf, Bland pricing so it cannot
+//     cycle) on the distance QP, certified the same way. (CGAL::Polytope_distance_d is not used:
+//     with its fixed Dantzig pricing it looped forever on some inputs, e.g. with repeated points
+//     or on overlapping boxes of 19 + 6 points, and its "fast exact" variant with double pricing
+//     returned non-optimal results on nearly collinear input, caught by its own is_valid().)
 //
 // Rounding. From the exact d^2 = num / den a double guess c = sqrt(num / den) is formed from the
 // mantissa/exponent split of num and den (no overflow for any exponent), then corrected exactly:
@@ -38,8 +39,11 @@
 // than the 1 ulp the header promises), and `down` / `up` are the adjacent doubles with
 // down <= d <= up, found from the exact sign of c^2 - d^2.
 //
-// Cost (Release, one core, random sets): about 20-60 us per call for 16 + 16 points (about 0.9
-// ms with CGAL::Polytope_distance_d).
+// Cost (Release, one core): about 20 us per call for 16 + 16 random points, 45 us for 32 + 32,
+// 5 us for 1 + 1 (CGAL::Polytope_distance_d with exact pricing: 0.9 ms for 16 + 16; the QP
+// fallback: about 2 ms). Checked in development against the QP fallback on 22,000 random pairs of
+// all the families of gjk_exact_test (equal exact squared distances, no fallback needed) and
+// against Polytope_distance_d on those of its cases that terminate.
 #include "oracle/exact_distance.hpp"
 
 #include <CGAL/Gmpzf.h>

@@ -9,9 +9,11 @@
 
 namespace ssch::oracle {
 
-/// Exact Euclidean distance between conv(a) and conv(b) for double input points, computed by
-/// CGAL's Polytope_distance_d over exact rationals, then rounded to the nearest double
-/// (correctly rounded: |error| <= 0.5 ulp of the true value). Both sets must be non-empty.
+/// Exact Euclidean distance between conv(a) and conv(b) for double input points: solved in
+/// doubles, finished and certified in exact arithmetic (CGAL::Gmpzf; CGAL's exact QP solver as a
+/// fallback; see exact_distance.cpp), then rounded to the nearest double (correctly rounded:
+/// |error| <= 0.5 ulp of the true value). Both sets must be non-empty; throws
+/// std::invalid_argument on empty sets or non-finite coordinates.
 double exactHullDistance(const std::vector<Eigen::Vector3d>& a,
                          const std::vector<Eigen::Vector3d>& b);
 
