@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -62,7 +64,8 @@ TEST(ModelJson, RoundTripIsLossless) {
 }
 
 TEST(ModelJson, WritesAtomicallyAndReadsTheFileBack) {
-  const auto file = std::filesystem::temp_directory_path() / "ssch_model_json_test.json";
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("ssch_model_json_test_" + std::to_string(::getpid()) + ".json");
   writeModel(parseModel(kValid, "arm.json"), file);
   EXPECT_EQ(readModel(file).bodies[1].name, "b2");
   std::filesystem::remove(file);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <assimp/Importer.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "oracle/brute_force_distance.hpp"
@@ -45,7 +47,10 @@ TEST(SupportMesh, RejectsABadGrid) {
 class MeshExport : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MeshExport, WritesAFileAssimpReadsBack) {
-  const auto dir = std::filesystem::temp_directory_path() / "ssch_support_mesh_test";
+  // One folder per format and process: ctest runs the formats in parallel.
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("ssch_support_mesh_test_" + std::string(GetParam() + 1) + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto file = dir / (std::string("two") + GetParam());
