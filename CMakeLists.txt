@@ -28,6 +28,7 @@ add_library(ssch_warnings INTERFACE)
 target_compile_options(ssch_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
 
 add_subdirectory(core)
+add_subdirectory(fitter)
 
 if(SSCH_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,32 @@
+# ssch-fit: fits sphere swept convex hulls to meshes (paper Sec. V-B). DESIGN.md, "ssch-fit".
+
+# lp_solve 5.5: Debian ships only static archives (liblpsolve55-dev), without a CMake or
+# pkg-config file, so it is found by hand. The archive needs colamd, libm and libdl.
+find_path(LPSOLVE_INCLUDE_DIR lpsolve/lp_lib.h REQUIRED)
+find_library(LPSOLVE_LIBRARY NAMES lpsolve55_pic lpsolve55 REQUIRED)
+find_library(COLAMD_LIBRARY NAMES colamd REQUIRED)
+find_package(Threads REQUIRED)
+add_library(ssch_lpsolve INTERFACE)
+target_include_directories(ssch_lpsolve SYSTEM INTERFACE ${LPSOLVE_INCLUDE_DIR})
+target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})
+
+add_library(ssch_fit
+  src/mesh_loader.cpp
+  src/hull_points.cpp
+  src/radius.cpp
+  src/fit_objective.cpp
+  src/initial_guess.cpp
+  src/line_search.cpp
+  src/slp_optimizer.cpp
+  src/validation.cpp
+  src/fitter.cpp
+)
+add_library(ssch::fit ALIAS ssch_fit)
+target_include_directories(ssch_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ssch_fit
+  PUBLIC ssch::core Threads::Threads
+  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve ssch_warnings)
+
+add_executable(ssch-fit cli/ssch_fit.cpp)
+target_include_directories(ssch-fit PRIVATE ${PROJECT_SOURCE_DIR}/core/cli)
+target_link_libraries(ssch-fit PRIVATE ssch::fit CLI11::CLI11 ssch_warnings)

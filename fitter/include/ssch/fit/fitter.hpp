@@ -1,0 +1,88 @@
+// Fitting one body, end to end (paper Sec. V-B; DESIGN.md, "ssch-fit"):
+//   hull vertices (hull_points.hpp) -> random initial guesses (initial_guess.hpp) -> SLP
+//   (slp_optimizer.hpp) -> exact validation of every vertex, raising r if needed (validation.hpp).
+// The paper runs the SLP from the single best random initial guess; here it runs from the
+// `slp_starts` best distinct random guesses and from a greedy one (initial_guess.hpp), in
+// parallel, and keeps the smallest result (ties: the earlier start), because the problem has
+// local minima (slp_starts = 1 without greedy_start is the paper's method).
+// The inputs are a body's vertices in its frame, wherever they came from (a mesh file now, a
+// URDF link's collision geometry later); assembling bodies into a model is separate.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ssch/fit/hull_points.hpp"
+#include "ssch/fit/slp_optimizer.hpp"
+#include "ssch/model.hpp"
+
+namespace ssch::fit {
+
+inline constexpr int kMaxPoints = 16;
+
+struct FitOptions {
+  int points = 4;  ///< n, 1..kMaxPoints
+  int restarts = 1000;
+  std::uint64_t seed = 1;
+  int slp_starts = 4;        ///< SLP runs from this many of the best random initial guesses
+  bool greedy_start = true;  ///< and from the greedy one (initial_guess.hpp)
+  int threads = 0;           ///< 0: all hardware threads
+  SlpOptions slp;
+};
+
+struct FitStats {
+  std::string source;
+  std::size_t vertices = 0;       ///< distinct vertices (all validated)
+  std::size_t hull_vertices = 0;  ///< extreme points, the p*_j of eq. 33
+  int dimension = 0;
+  int points = 0;  ///< n used: min(requested n, hull vertices)
+  double radius = 0.0;
+  double volume = 0.0;
+  double hull_volume = 0.0;
+  std::optional<double> volume_ratio;  ///< volume / hull_volume; none for a flat body
+  double initial_volume = 0.0;         ///< of the best random guess
+  std::size_t violations = 0;          ///< vertices the exact validation found outside
+  double max_excess = 0.0;             ///< by how much r was raised (validation.hpp)
+  int restarts = 0;                    ///< 0 when the hull has at most n vertices
+  std::uint64_t seed = 0;
+  int slp_starts = 0;      ///< SLP runs made
+  std::string best_start;  ///< the start that won: "random K" (restart K) or "greedy"
+  int slp_iterations = 0;  ///< of the run that won
+  bool slp_converged = true;
+  double seconds = 0.0;
+};
+
+struct FittedBody {
+  Ssch shape;
+  FitStats stats;
+};
+
+/// Progress of the body in [0, 1]; called from the fitting threads, never concurrently.
+using FitProgress = std::function<void(double fraction)>;
+
+/// Fits one body. With at most n hull vertices the SSCH is the hull itself (r from eq. 34, 0 up
+/// to rounding), without restarts or SLP. The result is validated exactly: it contains every
+/// vertex of `body`. Bit-identical for any `options.threads`.
+FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitOptions& options,
+                   const FitProgress& progress = {});
+
+/// The body's "fit" block of the JSON model.
+nlohmann::json fitJson(const FitStats& stats);
+
+/// `wanted`, or `wanted_2`, `wanted_3`, ... whichever is not in `used` yet; adds it to `used`.
+std::string uniqueName(const std::string& wanted, std::set<std::string>& used);
+
+struct NamedBody {
+  std::string name;
+  FittedBody body;
+};
+
+/// A model of fixed bodies: one root frame "world", every body on it, no joints.
+Model fixedBodiesModel(const std::string& name, const std::vector<NamedBody>& bodies);
+
+}  // namespace ssch::fit

@@ -1,0 +1,66 @@
+// The initial guess of Sec. V-B: "randomly choosing points from the input model and computing the
+// radius by (34). This is repeated (1000x) and the smallest volume chosen."
+//
+// Restart k picks n distinct hull vertices with a seeded std::mt19937_64 (all picks are drawn
+// up front, in restart order, from raw generator bits, so they do not depend on the standard
+// library's distributions nor on threads; each pick is sorted, so equal sets are equal picks).
+// Restarts run in fixed chunks on std::threads. The result is the `keep` best picks with distinct
+// point sets, ordered by volume, ties broken by the lowest restart index, so it is bit-identical
+// for any thread count. A restart is abandoned as soon as its volume provably exceeds the
+// keep-th best volume found so far (the volume is nondecreasing in r, and the running maximum of
+// eq. 34 only grows), which never changes the result.
+//
+// Keeping more than one start is an extension of the paper: the fitting problem has several
+// local minima, and the best initial volume does not predict the best final one, so the fitter
+// runs the SLP from the few best starts (fitter.hpp).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "ssch/fit/fit_objective.hpp"
+
+namespace ssch::fit {
+
+/// Uniform integer in [0, k), k >= 1, by rejection from raw 64-bit generator output (unbiased).
+std::uint64_t uniformBelow(std::mt19937_64& engine, std::uint64_t k);
+
+/// `restarts` picks of `n` distinct indices in [0, m) (n <= m), each sorted ascending,
+/// concatenated: restart k uses entries [k n, k n + n).
+std::vector<std::uint32_t> randomPicks(std::size_t m, int n, int restarts, std::uint64_t seed);
+
+struct InitialGuessOptions {
+  int points = 4;  ///< n, at most the number of targets
+  int restarts = 1000;
+  std::uint64_t seed = 1;
+  int threads = 1;  ///< worker threads (>= 1)
+  int keep = 1;     ///< how many of the best distinct picks to return (>= 1)
+};
+
+struct InitialGuess {
+  std::vector<Vec3> points;
+  double radius = 0.0;  ///< r(P) of eq. 34
+  double volume = 0.0;  ///< vol V(r; P)
+  int restart = 0;      ///< index of the winning restart
+};
+
+/// Called after each finished chunk with the number of restarts done so far (from any thread,
+/// never concurrently).
+using RestartProgress = std::function<void(int done, int total)>;
+
+/// A deterministic start (an extension of the paper): greedy insertion for eq. 34. The first
+/// point is the target farthest from the targets' centroid, each next one the target farthest
+/// from the hull of the points so far (among near ties, within 1e-9 relative, the one farthest
+/// from the centroid; then the lowest index). On polytope-like bodies this finds the corners,
+/// which random picks rarely all hit; `restart` is -1.
+InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
+
+/// The best `options.keep` picks (fewer if there are fewer distinct ones), best first.
+std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
+                                               const InitialGuessOptions& options,
+                                               const RestartProgress& progress = {});
+
+}  // namespace ssch::fit

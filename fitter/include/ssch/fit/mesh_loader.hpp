@@ -1,0 +1,61 @@
+// Loading triangle meshes with assimp: every format assimp reads (STL, OBJ, PLY, DAE, glTF/GLB,
+// OFF, 3MF, ...).
+//
+// The node tree is walked by hand and every node's transform is composed from the root down, so
+// the vertices come out in the file's root frame. Collada's <unit meter> is part of assimp's root
+// transform and is honoured. Its <up_axis> is not, by default: assimp turns Z_UP and X_UP
+// scenes into its own Y-up convention by a rotation in the root transform, which RViz and
+// MoveIt (geometric_shapes) remove again, and URDF origins are written against meshes as RViz
+// shows them. `LoadOptions::collada_up_axis` keeps assimp's rotation instead.
+//
+// Walking the tree ourselves (rather than aiProcess_PreTransformVertices) keeps every (node, mesh)
+// instance apart, so splitting a file per node or per mesh is a choice over `parts`.
+//
+// Faces are triangulated. Point and line primitives are counted and ignored; vertices used only
+// by them are not part of the mesh. The input is untrusted: every failure is an InputError whose
+// one-line message starts with the file name.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ssch/ssch.hpp"
+
+namespace ssch::fit {
+
+struct LoadOptions {
+  /// Apply the rotation assimp puts into a Collada root transform for <up_axis> Z_UP / X_UP.
+  bool collada_up_axis = false;
+};
+
+/// The vertices of one mesh instance: one aiMesh referenced by one node.
+struct MeshPart {
+  std::string node;  ///< path of node names from the root, "/"-separated
+  std::string mesh;  ///< the aiMesh's name (may be empty)
+  /// Vertices used by the instance's triangles, in the file's root frame, in first-use order;
+  /// a vertex shared by several triangles appears once per aiMesh vertex, duplicates are possible.
+  std::vector<Vec3> vertices;
+  std::size_t triangles = 0;
+};
+
+struct LoadedMesh {
+  std::string source;              ///< the file as given
+  std::vector<MeshPart> parts;     ///< instances with at least one triangle, in node-tree order
+  std::size_t ignored_points = 0;  ///< point primitives skipped
+  std::size_t ignored_lines = 0;   ///< line primitives skipped
+
+  /// All parts' vertices, concatenated in order.
+  std::vector<Vec3> vertices() const;
+  std::size_t triangles() const;
+};
+
+/// Reads a mesh file. Throws InputError naming the file if it cannot be opened or parsed, holds no
+/// triangle, or a vertex or transform is not finite.
+LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options = {});
+
+/// "FILE: ignored N point and M line primitives", or empty when nothing was ignored.
+std::string ignoredPrimitivesWarning(const LoadedMesh& mesh);
+
+}  // namespace ssch::fit

@@ -1,0 +1,61 @@
+#include "ssch/fit/fit_objective.hpp"
+
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+
+#include "ssch/fit/radius.hpp"
+
+namespace ssch::fit {
+
+double steinerVolume(const SschMeasures& hull, double r) {
+  // The expression of ssch::measure (volume.cpp); keep the two in step.
+  return hull.hull_volume +
+         r * (hull.hull_area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
+}
+
+FitObjective::FitObjective(std::vector<Vec3> targets) : targets_(std::move(targets)) {
+  if (targets_.empty()) throw std::invalid_argument("FitObjective: no target points");
+  Vec3 lo = targets_.front();
+  Vec3 hi = targets_.front();
+  for (const Vec3& p : targets_) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  scale_ = (hi - lo).norm();
+}
+
+double FitObjective::radius(std::span<const Vec3> points) const {
+  return enclosingRadius(points, targets_);
+}
+
+double FitObjective::volume(std::span<const Vec3> points, double r) const {
+  return measure({points, r}).volume;
+}
+
+double FitObjective::objective(std::span<const Vec3> points) const {
+  return volume(points, radius(points));
+}
+
+VolumeGradient FitObjective::volumeGradient(std::span<const Vec3> points, double r) const {
+  VolumeGradient gradient;
+  gradient.points.assign(points.size(), Vec3::Zero());
+  gradient.radius = measure({points, r}).area;
+  const double h = kGradientStep * scale_;
+  std::vector<Vec3> moved(points.begin(), points.end());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double plus = points[i][k] + h;
+      const double minus = points[i][k] - h;
+      moved[i][k] = plus;
+      const double up = volume(moved, r);
+      moved[i][k] = minus;
+      const double down = volume(moved, r);
+      moved[i][k] = points[i][k];
+      gradient.points[i][k] = (up - down) / (plus - minus);
+    }
+  }
+  return gradient;
+}
+
+}  // namespace ssch::fit

@@ -1,0 +1,235 @@
+#include "ssch/fit/initial_guess.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "ssch/fit/radius.hpp"
+
+namespace ssch::fit {
+namespace {
+
+constexpr int kChunk = 8;  ///< restarts per work item; fixed, so chunks do not depend on threads
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// About the radius at which steinerVolume(hull, r) reaches `bound` (Newton from above on the
+/// convex, increasing cubic). Only a hint for abandoning restarts early; the decision itself is
+/// made on the volume.
+double radiusAtVolume(const SschMeasures& hull, double bound) {
+  if (!std::isfinite(bound)) return kInf;
+  const double c = 4.0 / 3.0 * std::numbers::pi;
+  double r = std::cbrt(std::max(bound, 0.0) / c);
+  for (int k = 0; k < 30; ++k) {
+    const double f = steinerVolume(hull, r) - bound;
+    const double df = hull.hull_area + r * (2.0 * hull.mean_curvature + r * 3.0 * c);
+    if (!(f > 0.0) || !(df > 0.0)) break;
+    const double next = r - f / df;
+    if (!(next < r)) break;
+    r = std::max(next, 0.0);
+  }
+  return r;
+}
+
+struct Candidate {
+  double volume = kInf;
+  double radius = 0.0;
+  int restart = -1;
+};
+
+bool better(const Candidate& a, const Candidate& b) {
+  return a.volume != b.volume ? a.volume < b.volume : a.restart < b.restart;
+}
+
+/// The best `keep` candidates with distinct picks, best first. Inserting in any order gives the
+/// same content: the per-pick minima are kept, and a pick dropped from the list can only come
+/// back with a better candidate.
+class Leaders {
+ public:
+  Leaders(int keep, int n, const std::vector<std::uint32_t>& picks)
+      : keep_(keep), n_(n), picks_(picks) {}
+
+  void insert(const Candidate& c) {
+    for (auto it = list_.begin(); it != list_.end(); ++it) {
+      if (samePick(it->restart, c.restart)) {
+        if (!better(c, *it)) return;
+        list_.erase(it);
+        break;
+      }
+    }
+    list_.insert(std::upper_bound(list_.begin(), list_.end(), c, better), c);
+    if (static_cast<int>(list_.size()) > keep_) list_.pop_back();
+  }
+
+  /// Restarts with a larger volume cannot enter the list.
+  double bound() const {
+    return static_cast<int>(list_.size()) < keep_ ? kInf : list_.back().volume;
+  }
+  const std::vector<Candidate>& list() const { return list_; }
+
+ private:
+  bool samePick(int a, int b) const {
+    return std::equal(picks_.begin() + static_cast<std::size_t>(a) * n_,
+                      picks_.begin() + static_cast<std::size_t>(a + 1) * n_,
+                      picks_.begin() + static_cast<std::size_t>(b) * n_);
+  }
+
+  int keep_;
+  int n_;
+  const std::vector<std::uint32_t>& picks_;
+  std::vector<Candidate> list_;
+};
+
+}  // namespace
+
+std::uint64_t uniformBelow(std::mt19937_64& engine, std::uint64_t k) {
+  // 2^64 mod k values at the bottom are rejected, so every residue is equally likely.
+  const std::uint64_t reject = (0 - k) % k;
+  for (;;) {
+    const std::uint64_t x = engine();
+    if (x >= reject) return x % k;
+  }
+}
+
+std::vector<std::uint32_t> randomPicks(std::size_t m, int n, int restarts, std::uint64_t seed) {
+  if (n < 1 || static_cast<std::size_t>(n) > m) {
+    throw std::invalid_argument("randomPicks: need 1 <= n <= m");
+  }
+  std::mt19937_64 engine(seed);
+  std::vector<std::uint32_t> picks;
+  picks.reserve(static_cast<std::size_t>(restarts) * n);
+  for (int k = 0; k < restarts; ++k) {
+    const std::size_t first = picks.size();
+    while (picks.size() < first + n) {
+      const auto index = static_cast<std::uint32_t>(uniformBelow(engine, m));
+      if (std::find(picks.begin() + first, picks.end(), index) == picks.end()) {
+        picks.push_back(index);
+      }
+    }
+    std::sort(picks.begin() + first, picks.end());
+  }
+  return picks;
+}
+
+InitialGuess greedyInitialGuess(const FitObjective& objective, int points) {
+  const std::span<const Vec3> targets = objective.targets();
+  if (points < 1 || static_cast<std::size_t>(points) > targets.size()) {
+    throw std::invalid_argument("greedyInitialGuess: need 1 <= n <= targets");
+  }
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : targets) centroid += p;
+  centroid /= static_cast<double>(targets.size());
+  std::size_t first = 0;
+  for (std::size_t j = 1; j < targets.size(); ++j) {
+    if ((targets[j] - centroid).squaredNorm() > (targets[first] - centroid).squaredNorm())
+      first = j;
+  }
+  InitialGuess guess;
+  guess.restart = -1;
+  guess.points.push_back(targets[first]);
+  std::vector<double> d(targets.size());
+  while (guess.points.size() < static_cast<std::size_t>(points)) {
+    double largest = 0.0;
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      d[j] = hullDistance(guess.points, targets[j]);
+      largest = std::max(largest, d[j]);
+    }
+    if (!(largest > 0.0)) break;  // every target is covered: fewer points suffice
+    // Distances are often tied along a face or an edge of the body (the distance to a plane is
+    // affine); among the (nearly) farthest, take the one farthest from the centroid, a corner.
+    std::size_t farthest = targets.size();
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      if (d[j] < largest * (1.0 - 1e-9)) continue;
+      if (farthest == targets.size() ||
+          (targets[j] - centroid).squaredNorm() > (targets[farthest] - centroid).squaredNorm()) {
+        farthest = j;
+      }
+    }
+    guess.points.push_back(targets[farthest]);
+  }
+  // Pad with further distinct targets if the hull was covered early (the caller asked for n).
+  for (std::size_t j = 0; guess.points.size() < static_cast<std::size_t>(points); ++j) {
+    if (std::find(guess.points.begin(), guess.points.end(), targets[j]) == guess.points.end()) {
+      guess.points.push_back(targets[j]);
+    }
+  }
+  guess.radius = objective.radius(guess.points);
+  guess.volume = objective.volume(guess.points, guess.radius);
+  return guess;
+}
+
+std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
+                                               const InitialGuessOptions& options,
+                                               const RestartProgress& progress) {
+  const std::span<const Vec3> targets = objective.targets();
+  const int n = options.points;
+  const int restarts = std::max(options.restarts, 1);
+  const std::vector<std::uint32_t> picks = randomPicks(targets.size(), n, restarts, options.seed);
+
+  const int chunks = (restarts + kChunk - 1) / kChunk;
+  Leaders leaders(std::max(options.keep, 1), n, picks);
+  std::mutex leaders_mutex;
+  std::atomic<double> bound(kInf);  // leaders.bound(), readable without the lock
+  std::atomic<int> next_chunk(0);
+  int done = 0;
+  std::exception_ptr failure;
+
+  auto work = [&] {
+    std::vector<Vec3> points(n);
+    std::size_t start = 0;  // scan hint, per thread: only affects how early restarts are dropped
+    try {
+      for (int chunk; (chunk = next_chunk.fetch_add(1)) < chunks;) {
+        const int end = std::min(restarts, (chunk + 1) * kChunk);
+        for (int k = chunk * kChunk; k < end; ++k) {
+          for (int i = 0; i < n; ++i)
+            points[i] = targets[picks[static_cast<std::size_t>(k) * n + i]];
+          const SschMeasures hull = measure({points, 0.0});
+          const double limit = bound.load(std::memory_order_relaxed);
+          if (steinerVolume(hull, 0.0) > limit) continue;
+          double r = enclosingRadiusBounded(points, targets, radiusAtVolume(hull, limit), start);
+          if (steinerVolume(hull, r) > limit) continue;  // r only grows with more targets
+          r = enclosingRadius(points, targets);          // the scan may have stopped early
+          const Candidate candidate{steinerVolume(hull, r), r, k};
+          const std::lock_guard lock(leaders_mutex);
+          leaders.insert(candidate);
+          bound.store(leaders.bound(), std::memory_order_relaxed);
+        }
+        const std::lock_guard lock(leaders_mutex);
+        done += end - chunk * kChunk;
+        if (progress && !failure) progress(done, restarts);
+      }
+    } catch (...) {
+      const std::lock_guard lock(leaders_mutex);
+      if (!failure) failure = std::current_exception();
+      next_chunk.store(chunks);
+    }
+  };
+
+  const int threads = std::clamp(options.threads, 1, chunks);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+
+  std::vector<InitialGuess> guesses;
+  for (const Candidate& c : leaders.list()) {
+    InitialGuess guess;
+    guess.restart = c.restart;
+    guess.radius = c.radius;
+    guess.volume = c.volume;
+    for (int i = 0; i < n; ++i) {
+      guess.points.push_back(targets[picks[static_cast<std::size_t>(c.restart) * n + i]]);
+    }
+    guesses.push_back(std::move(guess));
+  }
+  if (guesses.empty()) throw std::logic_error("randomInitialGuesses: no restart finished");
+  return guesses;
+}
+
+}  // namespace ssch::fit

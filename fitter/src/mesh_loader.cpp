@@ -1,0 +1,161 @@
+#include "ssch/fit/mesh_loader.hpp"
+
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <fstream>
+#include <system_error>
+#include <utility>
+
+namespace ssch::fit {
+namespace {
+
+/// Deeper node trees and larger ones are refused as hostile input.
+constexpr std::size_t kMaxNodeDepth = 1000;
+constexpr std::size_t kMaxNodes = 10'000'000;
+
+std::string oneLine(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
+  Eigen::Matrix4d out;
+  out << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
+      m.d4;
+  return out;
+}
+
+void checkReadable(const std::filesystem::path& file, const std::string& source) {
+  std::error_code error;
+  const auto status = std::filesystem::status(file, error);
+  if (error || !std::filesystem::exists(status)) throw InputError(source + ": no such file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(source + ": not a regular file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(source + ": cannot open the file");
+  if (in.peek() == std::ifstream::traits_type::eof())
+    throw InputError(source + ": the file is empty");
+}
+
+struct PendingNode {
+  const aiNode* node;
+  Eigen::Matrix4d transform;  ///< root frame <- node frame
+  std::string path;
+  std::size_t depth;
+};
+
+void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& at,
+                 const std::string& source, LoadedMesh& out) {
+  if (mesh_index >= scene.mNumMeshes || scene.mMeshes[mesh_index] == nullptr) {
+    throw InputError(source + ": node '" + at.path + "' references a missing mesh");
+  }
+  const aiMesh& mesh = *scene.mMeshes[mesh_index];
+  MeshPart part;
+  part.node = at.path;
+  part.mesh = mesh.mName.C_Str();
+  const Eigen::Matrix3d linear = at.transform.topLeftCorner<3, 3>();
+  const Vec3 offset = at.transform.topRightCorner<3, 1>();
+  std::vector<char> used(mesh.mNumVertices, 0);
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    if (face.mNumIndices == 1) {
+      ++out.ignored_points;
+      continue;
+    }
+    if (face.mNumIndices == 2) {
+      ++out.ignored_lines;
+      continue;
+    }
+    if (face.mNumIndices == 0) continue;
+    ++part.triangles;
+    for (unsigned k = 0; k < face.mNumIndices; ++k) {
+      const unsigned index = face.mIndices[k];
+      if (index >= mesh.mNumVertices || mesh.mVertices == nullptr) {
+        throw InputError(source + ": mesh '" + part.mesh + "' has a face index out of range");
+      }
+      if (used[index]) continue;
+      used[index] = 1;
+      const aiVector3D& v = mesh.mVertices[index];
+      const Vec3 p = linear * Vec3(v.x, v.y, v.z) + offset;
+      if (!p.allFinite()) {
+        throw InputError(source + ": vertex " + std::to_string(index) + " of mesh '" + part.mesh +
+                         "' is not finite");
+      }
+      part.vertices.push_back(p);
+    }
+  }
+  if (part.triangles > 0) out.parts.push_back(std::move(part));
+}
+
+}  // namespace
+
+std::vector<Vec3> LoadedMesh::vertices() const {
+  std::vector<Vec3> all;
+  for (const MeshPart& part : parts)
+    all.insert(all.end(), part.vertices.begin(), part.vertices.end());
+  return all;
+}
+
+std::size_t LoadedMesh::triangles() const {
+  std::size_t count = 0;
+  for (const MeshPart& part : parts) count += part.triangles;
+  return count;
+}
+
+LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
+  const std::string source = file.string();
+  checkReadable(file, source);
+
+  Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
+  const aiScene* scene = importer.ReadFile(source, aiProcess_Triangulate);
+  if (scene == nullptr) {
+    throw InputError(source + ": cannot read the mesh: " + oneLine(importer.GetErrorString()));
+  }
+  if (scene->mRootNode == nullptr) throw InputError(source + ": the file holds no triangles");
+
+  LoadedMesh out;
+  out.source = source;
+  std::vector<PendingNode> stack;
+  stack.push_back({scene->mRootNode, toEigen(scene->mRootNode->mTransformation),
+                   std::string(scene->mRootNode->mName.C_Str()), 0});
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const PendingNode at = std::move(stack.back());
+    stack.pop_back();
+    if (++visited > kMaxNodes) throw InputError(source + ": too many nodes");
+    if (!at.transform.allFinite()) {
+      throw InputError(source + ": node '" + at.path + "' has a non-finite transform");
+    }
+    for (unsigned k = 0; k < at.node->mNumMeshes; ++k) {
+      addInstance(*scene, at.node->mMeshes[k], at, source, out);
+    }
+    if (at.node->mNumChildren > 0 && at.depth + 1 > kMaxNodeDepth) {
+      throw InputError(source + ": the node tree is deeper than " + std::to_string(kMaxNodeDepth));
+    }
+    // Children are pushed in reverse, so they are visited in file order (depth first).
+    for (unsigned k = at.node->mNumChildren; k-- > 0;) {
+      const aiNode* child = at.node->mChildren[k];
+      if (child == nullptr) continue;
+      stack.push_back({child, at.transform * toEigen(child->mTransformation),
+                       at.path + "/" + child->mName.C_Str(), at.depth + 1});
+    }
+  }
+  if (out.parts.empty()) throw InputError(source + ": the file holds no triangles");
+  return out;
+}
+
+std::string ignoredPrimitivesWarning(const LoadedMesh& mesh) {
+  if (mesh.ignored_points == 0 && mesh.ignored_lines == 0) return {};
+  return mesh.source + ": ignored " + std::to_string(mesh.ignored_points) + " point and " +
+         std::to_string(mesh.ignored_lines) + " line primitives";
+}
+
+}  // namespace ssch::fit

@@ -1,0 +1,215 @@
+#include "ssch/fit/slp_optimizer.hpp"
+
+#include <lpsolve/lp_lib.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "ssch/fit/line_search.hpp"
+#include "ssch/fit/radius.hpp"
+#include "ssch/point_distance.hpp"
+
+namespace ssch::fit {
+namespace {
+
+const double kSqrt3 = std::sqrt(3.0);
+
+/// A linearised constraint of eq. 33: d + sum_k g[k] . dP[index[k]] <= r + dr.
+struct Linearised {
+  double distance = 0.0;
+  int count = 0;
+  std::array<std::uint32_t, 4> index{};
+  std::array<Vec3, 4> gradient{};
+};
+
+struct LpDeleter {
+  void operator()(lprec* lp) const { delete_lp(lp); }
+};
+
+/// Step 3: the LP in units of the step s (y = dx / s), which keeps lp_solve's absolute tolerances
+/// meaningful at any scale. Returns y (3n point coordinates, then r), or nothing on failure.
+std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
+                                               const std::vector<Linearised>& constraints, double r,
+                                               double s) {
+  const int n = static_cast<int>(cost.points.size());
+  const int columns = 3 * n + 1;  // lp_solve columns are 1-based; column 3n+1 is dr
+  std::unique_ptr<lprec, LpDeleter> lp(make_lp(0, columns));
+  if (!lp) return std::nullopt;
+  set_verbose(lp.get(), NEUTRAL);
+  set_minim(lp.get());
+
+  // Cost, normalised (the minimiser does not depend on a positive factor).
+  std::vector<double> c(columns + 1, 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) c[1 + 3 * i + k] = cost.points[i][k];
+  }
+  c[columns] = cost.radius;
+  double largest = 0.0;
+  for (double v : c) largest = std::max(largest, std::abs(v));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+  for (double& v : c) v /= largest;
+  set_obj_fn(lp.get(), c.data());
+
+  // Constraints: sum g . y - y_r <= (r - d) / s.
+  set_add_rowmode(lp.get(), TRUE);
+  std::vector<double> row;
+  std::vector<int> column;
+  for (const Linearised& a : constraints) {
+    row.clear();
+    column.clear();
+    for (int k = 0; k < a.count; ++k) {
+      for (int axis = 0; axis < 3; ++axis) {
+        row.push_back(a.gradient[k][axis]);
+        column.push_back(1 + 3 * static_cast<int>(a.index[k]) + axis);
+      }
+    }
+    row.push_back(-1.0);
+    column.push_back(columns);
+    if (!add_constraintex(lp.get(), static_cast<int>(row.size()), row.data(), column.data(), LE,
+                          (r - a.distance) / s)) {
+      return std::nullopt;
+    }
+  }
+  set_add_rowmode(lp.get(), FALSE);
+
+  // The step box, and the bounds on dr (see the header).
+  for (int col = 1; col < columns; ++col) set_bounds(lp.get(), col, -1.0, 1.0);
+  const double dr_reach = 1.01 * kSqrt3;
+  set_bounds(lp.get(), columns, std::max(-r / s, -dr_reach), dr_reach);
+
+  const int status = solve(lp.get());
+  if (status != OPTIMAL && status != SUBOPTIMAL) return std::nullopt;
+  std::vector<double> y(columns);
+  if (!get_variables(lp.get(), y.data())) return std::nullopt;
+  for (double v : y) {
+    if (!std::isfinite(v)) return std::nullopt;
+  }
+  return y;
+}
+
+}  // namespace
+
+SlpResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
+                      const SlpOptions& options) {
+  const std::span<const Vec3> targets = objective.targets();
+  const std::size_t n = start.size();
+  const double scale = objective.scale() > 0.0 ? objective.scale() : 1.0;
+  const double floor = options.min_step * scale;
+
+  SlpResult result;
+  result.points = std::move(start);
+  std::vector<PointDistance> pd(targets.size());
+  std::vector<double> distance(targets.size());
+  // r(P) of eq. 34, the constraint distances and the volume at the current points.
+  auto evaluate = [&] {
+    double r = 0.0;
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      pd[j] = pointDistance({result.points, 0.0}, targets[j]);
+      distance[j] = pd[j].hull_distance;
+      r = std::max(r, distance[j]);
+    }
+    result.radius = r;
+    result.volume = objective.volume(result.points, r);
+  };
+  evaluate();
+
+  std::vector<Vec3> gradient(n);
+  std::vector<Linearised> constraints;
+  std::vector<Vec3> direction(n);
+  std::vector<Vec3> trial(n);
+  double step = std::max(options.initial_step * scale, floor);
+  int quiet_iterations = 0;
+  while (result.iterations < options.max_iterations) {
+    const double r = result.radius;
+    const double volume = result.volume;
+    if (!(volume > 0.0)) {  // a flat hull at r = 0: nothing to shrink
+      result.converged = true;
+      break;
+    }
+    ++result.iterations;
+
+    // Steps 1-2: linearise the cost and every constraint that can bind inside the box.
+    const VolumeGradient cost = objective.volumeGradient(result.points, r);
+    constraints.clear();
+    const double reach = 2.0 * 1.01 * kSqrt3 * step;
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      if (!(distance[j] > 0.0) || r - distance[j] > reach) continue;
+      Linearised a;
+      a.distance = distance[j];
+      a.count = pd[j].count;
+      pointDistanceGradient(pd[j], gradient);
+      for (int k = 0; k < pd[j].count; ++k) {
+        a.index[k] = pd[j].index[k];
+        a.gradient[k] = gradient[pd[j].index[k]];
+      }
+      constraints.push_back(a);
+    }
+
+    // Step 3: the LP step.
+    const std::optional<std::vector<double>> y = solveStepLp(cost, constraints, r, step);
+    double achieved = 0.0;
+    if (!y) {
+      ++result.lp_failures;
+    } else {
+      double largest = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        direction[i] = step * Vec3((*y)[3 * i], (*y)[3 * i + 1], (*y)[3 * i + 2]);
+        largest = std::max(largest, direction[i].cwiseAbs().maxCoeff());
+      }
+      if (!(largest > 1e-12 * step)) {
+        result.converged = true;  // the current points are optimal for the linearisation
+        break;
+      }
+      // Step 4: Brent along the direction, r from eq. 34 at every trial point.
+      const RadiusNear radius_near(result.points, targets, distance);
+      auto phi = [&](double t) {
+        for (std::size_t i = 0; i < n; ++i) trial[i] = result.points[i] + t * direction[i];
+        return objective.volume(trial, radius_near(trial));
+      };
+      BrentOptions brent;
+      brent.relative_tolerance = 1e-4;
+      brent.absolute_tolerance = 1e-6;
+      brent.max_evaluations = 40;
+      const BrentResult best = brentMinimize(phi, 0.0, kLineSearchReach, 1.0, brent);
+      if (best.value < volume) {
+        const std::vector<Vec3> previous = result.points;
+        for (std::size_t i = 0; i < n; ++i) result.points[i] += best.x * direction[i];
+        evaluate();
+        if (result.volume < volume) {
+          achieved = best.x * largest;
+        } else {  // the pruned radius of the line search was a rounding error too optimistic
+          result.points = previous;
+          evaluate();
+        }
+      }
+    }
+
+    if (options.on_iteration) options.on_iteration(result.iterations);
+
+    // Step 5: the next step size, and the stopping rules.
+    const double decrease = (volume - result.volume) / volume;
+    if (achieved > 0.0) {
+      step = std::max(achieved, floor);
+    } else if (step <= floor) {
+      result.converged = true;  // not even the smallest step decreases the volume
+      break;
+    } else {
+      step = std::max(0.1 * step, floor);  // no decrease found: retry in a smaller box
+      continue;
+    }
+    quiet_iterations = decrease < options.relative_tolerance ? quiet_iterations + 1 : 0;
+    if (quiet_iterations >= 2) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace ssch::fit

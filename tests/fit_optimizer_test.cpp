@@ -1,0 +1,295 @@
+// Tests of the fitter's optimisation (paper Sec. V-B) on shapes whose optimal SSCH is known:
+// n = 1 against CGAL's minimum enclosing sphere, a tessellated capsule at n = 2, a box at n = 8.
+// Also: eq. 34, Brent's line search, seeded determinism across thread counts.
+#include <CGAL/Min_sphere_of_spheres_d.h>
+#include <CGAL/Min_sphere_of_spheres_d_traits_3.h>
+#include <CGAL/Simple_cartesian.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "oracle/brute_force_distance.hpp"
+#include "ssch/fit/fitter.hpp"
+#include "ssch/fit/initial_guess.hpp"
+#include "ssch/fit/line_search.hpp"
+#include "ssch/fit/radius.hpp"
+#include "ssch/fit/validation.hpp"
+#include "ssch/volume.hpp"
+#include "test_random.hpp"
+
+namespace ssch::fit {
+namespace {
+
+using test::Random;
+
+Eigen::Matrix3d randomRotation(Random& random) {
+  return Eigen::Quaterniond(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
+                            random.uniform(-1, 1))
+      .normalized()
+      .toRotationMatrix();
+}
+
+FittedBody fit(const std::vector<Vec3>& vertices, int n, int restarts, int threads = 2) {
+  FitOptions options;
+  options.points = n;
+  options.restarts = restarts;
+  options.threads = threads;
+  return fitBody(prepareBody(vertices, "test"), "test", options);
+}
+
+double minSphereRadius(const std::vector<Vec3>& points) {
+  using K = CGAL::Simple_cartesian<double>;
+  using Traits = CGAL::Min_sphere_of_spheres_d_traits_3<K, double>;
+  using MinSphere = CGAL::Min_sphere_of_spheres_d<Traits>;
+  std::vector<Traits::Sphere> spheres;
+  for (const Vec3& p : points) spheres.emplace_back(K::Point_3(p.x(), p.y(), p.z()), 0.0);
+  MinSphere ms(spheres.begin(), spheres.end());  // radius() is not const
+  return ms.radius();
+}
+
+// A tessellated capsule: segment a-b, radius R; every vertex on the capsule's surface (rings
+// around the axis on the cylinder and on both half spheres, and the two poles).
+std::vector<Vec3> capsuleMesh(const Vec3& a, const Vec3& b, double radius, int around,
+                              int cap_rings, int body_rings) {
+  const Vec3 axis = (b - a).normalized();
+  const Vec3 u = axis.unitOrthogonal();
+  const Vec3 v = axis.cross(u);
+  std::vector<Vec3> out;
+  auto ring = [&](const Vec3& centre, double along, double across) {
+    for (int k = 0; k < around; ++k) {
+      const double phi = 2.0 * std::numbers::pi * k / around;
+      out.push_back(centre +
+                    radius * (along * axis + across * (std::cos(phi) * u + std::sin(phi) * v)));
+    }
+  };
+  for (int i = 1; i <= cap_rings; ++i) {
+    const double theta = 0.5 * std::numbers::pi * i / (cap_rings + 1);  // from the pole
+    ring(b, std::cos(theta), std::sin(theta));
+    ring(a, -std::cos(theta), std::sin(theta));
+  }
+  for (int i = 0; i <= body_rings; ++i) ring(a + (b - a) * i / body_rings, 0.0, 1.0);
+  out.push_back(b + radius * axis);
+  out.push_back(a - radius * axis);
+  return out;
+}
+
+// Box surface grid: `cells` x `cells` quads on every face.
+std::vector<Vec3> boxMesh(const Vec3& half, int cells) {
+  std::vector<Vec3> out;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side : {-1, 1}) {
+      for (int i = 0; i <= cells; ++i) {
+        for (int j = 0; j <= cells; ++j) {
+          Vec3 p;
+          p[axis] = side * half[axis];
+          p[(axis + 1) % 3] = half[(axis + 1) % 3] * (2.0 * i / cells - 1.0);
+          p[(axis + 2) % 3] = half[(axis + 2) % 3] * (2.0 * j / cells - 1.0);
+          out.push_back(p);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+TEST(FitRadius, Eq34IsTheLargestHullDistance) {
+  Random random(7);
+  std::vector<Vec3> points, targets;
+  for (int i = 0; i < 5; ++i) points.push_back(random.inBox(1.0));
+  for (int i = 0; i < 200; ++i) targets.push_back(random.inBox(2.0));
+  double expected = 0.0;
+  for (const Vec3& x : targets) {
+    expected = std::max(expected, oracle::bruteForcePointHullDistance(points, x));
+  }
+  EXPECT_NEAR(enclosingRadius(points, targets), expected, 1e-12);
+  std::size_t start = 17;
+  EXPECT_NEAR(enclosingRadiusBounded(points, targets, 1e9, start), expected, 1e-12);
+  EXPECT_GT(enclosingRadiusBounded(points, targets, 0.1, start), 0.1);  // stops early, above
+  // Near a reference: the same value by the Hausdorff bound.
+  const RadiusNear near(points, targets);
+  std::vector<Vec3> moved = points;
+  for (Vec3& p : moved) p += 0.01 * random.inBox(1.0);
+  EXPECT_NEAR(near(moved), enclosingRadius(moved, targets), 1e-12);
+}
+
+TEST(FitLineSearch, BrentFindsTheMinimumOfSmoothAndKinkedFunctions) {
+  const BrentResult smooth =
+      brentMinimize([](double t) { return (t - 0.7) * (t - 0.7) + 1.0; }, 0.0, 2.0, 1.0);
+  EXPECT_NEAR(smooth.x, 0.7, 1e-6);
+  EXPECT_LT(smooth.evaluations, 15);
+  const BrentResult kink =
+      brentMinimize([](double t) { return std::abs(t - 1.3) + 0.1 * t; }, 0.0, 2.0, 1.0);
+  EXPECT_NEAR(kink.x, 1.3, 1e-5);
+}
+
+TEST(FitInitialGuess, PicksAreSeededDistinctAndUniform) {
+  const std::vector<std::uint32_t> a = randomPicks(10, 4, 2000, 5);
+  EXPECT_EQ(a, randomPicks(10, 4, 2000, 5));
+  EXPECT_NE(a, randomPicks(10, 4, 2000, 6));
+  std::vector<int> count(10, 0);
+  for (std::size_t k = 0; k < a.size(); k += 4) {
+    for (int i = 0; i < 3; ++i) EXPECT_LT(a[k + i], a[k + i + 1]);  // sorted, so distinct
+    for (int i = 0; i < 4; ++i) ++count[a[k + i]];
+  }
+  for (int c : count) EXPECT_NEAR(c, 800, 120);  // 2000 x 4 / 10 each
+}
+
+TEST(FitInitialGuess, KeepsTheBestDistinctPicksInOrder) {
+  Random random(3);
+  std::vector<Vec3> cloud;
+  for (int i = 0; i < 60; ++i) cloud.push_back(random.inBox(1.0));
+  const FitObjective objective(extremePoints(cloud));
+  InitialGuessOptions options;
+  options.points = 3;
+  options.restarts = 300;
+  options.keep = 5;
+  const std::vector<InitialGuess> guesses = randomInitialGuesses(objective, options);
+  ASSERT_EQ(guesses.size(), 5u);
+  // Against a brute-force evaluation of every restart.
+  const std::vector<std::uint32_t> picks =
+      randomPicks(objective.targets().size(), 3, options.restarts, options.seed);
+  std::vector<std::pair<double, int>> all;
+  for (int k = 0; k < options.restarts; ++k) {
+    std::vector<Vec3> p;
+    for (int i = 0; i < 3; ++i) p.push_back(objective.targets()[picks[3 * k + i]]);
+    all.push_back({objective.objective(p), k});
+  }
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(guesses[0].restart, all[0].second);
+  EXPECT_DOUBLE_EQ(guesses[0].volume, all[0].first);
+  for (std::size_t i = 1; i < guesses.size(); ++i)
+    EXPECT_GE(guesses[i].volume, guesses[i - 1].volume);
+}
+
+// (a) n = 1 is the minimum enclosing sphere.
+TEST(FitOptimizer, OnePointIsTheMinimumEnclosingSphere) {
+  Random random(11);
+  double worst = 0.0;
+  double seconds = 0.0;
+  for (int cloud = 0; cloud < 20; ++cloud) {
+    const Eigen::Matrix3d rotation = randomRotation(random);
+    const Vec3 axes(random.uniform(0.05, 0.5), random.uniform(0.05, 0.5),
+                    random.uniform(0.05, 0.5));
+    const Vec3 centre = random.inBox(1.0);
+    std::vector<Vec3> points;
+    const int count = random.integer(20, 400);
+    for (int i = 0; i < count; ++i) {
+      // Half of the clouds fill a box, half lie on an ellipsoid.
+      const Vec3 local = cloud % 2 ? random.inBox(1.0) : Vec3(random.onSphere());
+      points.push_back(centre + rotation * axes.cwiseProduct(local));
+    }
+    const FittedBody body = fit(points, 1, 50);
+    const double expected = minSphereRadius(points);
+    EXPECT_NEAR(body.shape.radius(), expected, 1e-6 * expected) << "cloud " << cloud;
+    EXPECT_EQ(body.stats.points, 1);
+    worst = std::max(worst, std::abs(body.shape.radius() - expected) / expected);
+    seconds += body.stats.seconds;
+  }
+  std::printf("n = 1 on 20 clouds: largest relative radius difference to CGAL %.2e, %.2f s\n",
+              worst, seconds);
+}
+
+// (b) A capsule mesh is recovered at n = 2.
+TEST(FitOptimizer, RecoversATessellatedCapsule) {
+  Random random(5);
+  const Vec3 a = random.inBox(0.5);
+  const Vec3 b = a + 0.4 * random.onSphere();
+  const double radius = 0.06;
+  const std::vector<Vec3> mesh = capsuleMesh(a, b, radius, 48, 12, 10);
+  const FittedBody body = fit(mesh, 2, 200);
+  ASSERT_EQ(body.shape.size(), 2u);
+  const double length = (b - a).norm();
+  Vec3 p0 = body.shape.points()[0];
+  Vec3 p1 = body.shape.points()[1];
+  if ((p0 - a).norm() > (p1 - a).norm()) std::swap(p0, p1);
+  EXPECT_LT((p0 - a).norm(), 1e-3 * length);
+  EXPECT_LT((p1 - b).norm(), 1e-3 * length);
+  EXPECT_NEAR(body.shape.radius(), radius, 1e-3 * radius);
+  const double capsule = std::numbers::pi * radius * radius * length +
+                         4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  EXPECT_LE(body.stats.volume, capsule * (1 + 1e-9));  // the vertices fit the true capsule
+  EXPECT_GT(body.stats.volume, 0.99 * capsule);
+  std::printf(
+      "capsule: end points off by %.2e and %.2e of the length, r off by %.2e relative, "
+      "volume / true capsule %.9f, %d SLP iterations, %.2f s\n",
+      (p0 - a).norm() / length, (p1 - b).norm() / length,
+      std::abs(body.shape.radius() / radius - 1), body.stats.volume / capsule,
+      body.stats.slp_iterations, body.stats.seconds);
+}
+
+// (c) A box is recovered at n = 8, rotated (so its face grids are no longer exactly flat and
+// the hull keeps many nearly coplanar vertices) and axis-aligned (8 hull vertices: exact).
+TEST(FitOptimizer, RecoversABoxAtEightPoints) {
+  Random random(9);
+  const Vec3 half(0.15, 0.1, 0.05);
+  const double box = 8.0 * half.prod();
+  const Eigen::Matrix3d rotation = randomRotation(random);
+  std::vector<Vec3> rotated;
+  for (const Vec3& p : boxMesh(half, 6)) rotated.push_back(rotation * p + Vec3(0.3, -0.2, 0.1));
+  const FittedBody body = fit(rotated, 8, 300);
+  EXPECT_NEAR(body.stats.volume, box, 0.01 * box);
+  std::printf("rotated box: %zu hull vertices, volume/box %.6f, volume/hull %.6f, %.2f s\n",
+              body.stats.hull_vertices, body.stats.volume / box, *body.stats.volume_ratio,
+              body.stats.seconds);
+
+  const FittedBody aligned = fit(boxMesh(half, 6), 8, 300);
+  EXPECT_EQ(aligned.stats.hull_vertices, 8u);
+  EXPECT_EQ(aligned.shape.radius(), 0.0);
+  EXPECT_NEAR(aligned.stats.volume, box, 1e-12);
+}
+
+TEST(FitOptimizer, FlatAndCollinearBodies) {
+  std::vector<Vec3> plate;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j) plate.push_back(Vec3(0.1 * i, 0.05 * j, 0.2));
+  }
+  const FittedBody flat = fit(plate, 4, 50);
+  EXPECT_EQ(flat.stats.dimension, 2);
+  EXPECT_EQ(flat.stats.hull_vertices, 4u);
+  EXPECT_EQ(flat.shape.radius(), 0.0);
+  EXPECT_FALSE(flat.stats.volume_ratio.has_value());
+  const FittedBody flat1 = fit(plate, 1, 50);  // one point: the plate's circumscribed sphere
+  EXPECT_NEAR(flat1.shape.radius(), 0.5 * std::hypot(0.4, 0.2), 1e-7);
+
+  std::vector<Vec3> line;
+  // Dyadic coordinates, so the points are exactly collinear.
+  for (int i = 0; i <= 10; ++i)
+    line.push_back(Vec3(0.125, 0.25, 0.5) + i * Vec3(0.0625, 0.125, -0.25));
+  const FittedBody segment = fit(line, 4, 50);
+  EXPECT_EQ(segment.stats.dimension, 1);
+  EXPECT_EQ(segment.stats.points, 2);
+  EXPECT_LE(segment.shape.radius(), 1e-15);
+}
+
+TEST(FitOptimizer, ResultIsBitIdenticalForAnyThreadCount) {
+  Random random(21);
+  std::vector<Vec3> cloud;
+  for (int i = 0; i < 300; ++i)
+    cloud.push_back(Vec3(0.3, 0.1, 0.1).cwiseProduct(random.inBox(1.0)));
+  const FittedBody one = fit(cloud, 4, 200, 1);
+  for (int threads : {2, 3}) {
+    const FittedBody many = fit(cloud, 4, 200, threads);
+    EXPECT_EQ(many.shape.points(), one.shape.points());
+    EXPECT_EQ(many.shape.radius(), one.shape.radius());
+    EXPECT_EQ(many.stats.slp_iterations, one.stats.slp_iterations);
+  }
+}
+
+TEST(FitOptimizer, EveryFitContainsEveryVertexExactly) {
+  Random random(4);
+  for (int n : {1, 2, 3, 5}) {
+    std::vector<Vec3> cloud;
+    for (int i = 0; i < 150; ++i) cloud.push_back(random.inBox(0.2));
+    const FittedBody body = fit(cloud, n, 50);
+    const ValidationResult check = validateExact(body.shape.points(), body.shape.radius(), cloud);
+    EXPECT_EQ(check.violations, 0u) << "n = " << n;
+    // The SLP result is never worse than the best initial guess.
+    EXPECT_LE(body.stats.volume, body.stats.initial_volume * (1 + 1e-12));
+  }
+}
+
+}  // namespace
+}  // namespace ssch::fit
