@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Bad input to ssch-check and ssch-info: every case must exit with code 2, print exactly one line
-# on stderr that names the problem, and leave no output file behind.
+# on stderr that names the problem, and leave no output file behind. Last, one good run writes
+# the pair table.
 # usage: cli_errors_test.sh SSCH_CHECK SSCH_INFO SOURCE_DIR
 set -u
 check=$1
@@ -64,6 +65,15 @@ expect "first column" "the first column must be 't'" -- "$check" "$model" --traj
 csv "$header" "0,$zeros"
 expect "plot pair" "--plot-pair" -- "$check" "$model" --trajectory "$work/traj.csv" --plot "$work/out.csv" --plot-pair "lHand,nose"
 expect "info unknown body" "--with: the model has no body 'nose'" -- "$info" "$model" --with nose
+
+# And the good path: the whole pair table of one state, closest pair first.
+cases=$((cases + 1))
+if ! "$check" "$model" --q "$zeros" --mode plain --quiet --pairs-out "$work/pairs.csv" ||
+   [ "$(head -1 "$work/pairs.csv")" != "body_a,body_b,lca_frame,swept_points_a,swept_points_b,distance_bound" ] ||
+   [ "$(wc -l < "$work/pairs.csv")" -ne 282 ]; then
+  echo "FAIL pair table"
+  failures=$((failures + 1))
+fi
 
 echo "$((cases - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -3,7 +3,8 @@
 //   ssch-check MODEL.json (--q Q1,Q2,... [--qd V1,V2,...] | --trajectory TRAJ.csv)
 //              [--mode plain|realtime] [--budget-flops 55000] [--latency 0.01]
 //              [--safety-distance 0] [--acceleration A] [--deceleration B]
-//              [--out CYCLES.csv] [--plot FIG.png] [--export-swept DIR] [--quiet]
+//              [--out CYCLES.csv] [--pairs-out PAIRS.csv] [--plot FIG.png] [--plot-pair A,B]
+//              [--export-swept DIR] [--quiet]
 //
 // Exit code 0 when the run completed (brake decisions are data), 2 for bad input.
 #include <unistd.h>
@@ -49,6 +50,7 @@ struct Options {
   std::string out;
   std::string plot;
   std::string plot_pair;
+  std::string pairs_out;
   std::string export_swept;
   bool quiet = false;
 };
@@ -87,6 +89,25 @@ void writeCycles(const Checker& checker, const std::vector<CycleRecord>& records
         << shortest(r.result.min_distance) << ',' << pairName(checker, r.result.min_pair, true)
         << ',' << pairName(checker, r.result.min_pair, false) << ',' << r.result.distance_flops
         << '\n';
+  }
+  writeFileAtomically(file, csv.str());
+}
+
+// The whole pair table of the checker's last cycle, closest pairs first.
+void writePairs(const Checker& checker, const std::string& file) {
+  std::vector<int> order(checker.pairs().size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = static_cast<int>(p);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int l, int r) { return checker.bound(l) < checker.bound(r); });
+  std::ostringstream csv;
+  csv << "body_a,body_b,lca_frame,swept_points_a,swept_points_b,distance_bound\n";
+  for (const int p : order) {
+    const BodyPair& pair = checker.pairs()[p];
+    csv << checker.model().bodies[pair.body_a].name << ','
+        << checker.model().bodies[pair.body_b].name << ','
+        << checker.kinematics().frame(pair.lca).name << ','
+        << checker.sweptVolumes()[pair.volume_a].count << ','
+        << checker.sweptVolumes()[pair.volume_b].count << ',' << shortest(checker.bound(p)) << '\n';
   }
   writeFileAtomically(file, csv.str());
 }
@@ -206,6 +227,7 @@ int run(const Options& options) {
     }
   }
   if (!options.out.empty()) writeCycles(checker, records, options.out);
+  if (!options.pairs_out.empty()) writePairs(checker, options.pairs_out);
   if (!options.export_swept.empty()) {
     // The swept volumes of the cycle with the smallest distance: rerun up to it.
     Checker replay(model, settings);
@@ -276,6 +298,8 @@ int main(int argc, char** argv) {
       ->check(ssch::cli::finiteAtLeastZero(true));
   app.add_option("--out", o.out, "per-cycle CSV: t,brake,min_distance,body_a,body_b,flops");
   app.add_option("--plot", o.plot, "PNG of distances over time (paper Fig. 9)");
+  app.add_option("--pairs-out", o.pairs_out,
+                 "CSV of every pair's distance bound at the last cycle, closest first");
   app.add_option("--plot-pair", o.plot_pair, "plot this pair 'A,B' instead of the minimum");
   app.add_option("--export-swept", o.export_swept, "folder for every pair's swept volumes (OBJ)");
   app.add_flag("--quiet", o.quiet, "no summary, no progress bar");
