@@ -6,6 +6,9 @@ find_path(LPSOLVE_INCLUDE_DIR lpsolve/lp_lib.h REQUIRED)
 find_library(LPSOLVE_LIBRARY NAMES lpsolve55_pic lpsolve55 REQUIRED)
 find_library(COLAMD_LIBRARY NAMES colamd REQUIRED)
 find_package(Threads REQUIRED)
+# urdfdom 3 (Debian) ships CMake config files; its model target brings console_bridge and
+# TinyXML, which urdf_loader.cpp uses too (urdfdom's log, the file order of links and joints).
+find_package(urdfdom REQUIRED)
 add_library(ssch_lpsolve INTERFACE)
 target_include_directories(ssch_lpsolve SYSTEM INTERFACE ${LPSOLVE_INCLUDE_DIR})
 target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})
@@ -20,12 +23,18 @@ add_library(ssch_fit
   src/slp_optimizer.cpp
   src/validation.cpp
   src/fitter.cpp
+  src/mesh_split.cpp
+  src/primitive_mesh.cpp
+  src/urdf_loader.cpp
+  src/fit_config.cpp
+  src/ignore_pairs.cpp
+  src/urdf_model.cpp
 )
 add_library(ssch::fit ALIAS ssch_fit)
 target_include_directories(ssch_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssch_fit
   PUBLIC ssch::core Threads::Threads
-  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve ssch_warnings)
+  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve urdfdom::urdfdom_model ssch_warnings)
 
 add_executable(ssch-fit cli/ssch_fit.cpp)
 target_include_directories(ssch-fit PRIVATE ${PROJECT_SOURCE_DIR}/core/cli)

@@ -29,6 +29,8 @@ ssch_add_test(checker_test)
 ssch_add_test(fit_optimizer_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_loader_test ssch::fit)
+ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
+ssch_add_test(fit_urdf_test ssch::fit)
 ssch_add_test(fit_cli_test ssch::fit)
 target_compile_definitions(fit_cli_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
                                                 SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")

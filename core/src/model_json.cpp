@@ -173,6 +173,8 @@ IgnorePair readIgnorePair(const Reader& in, const Json& value, const std::string
   return pair;
 }
 
+}  // namespace
+
 // DESIGN.md's default, as the paper uses it for Justin: circ2 (trans2) on the trunk below the
 // first branching of the tree and on the first three joints of every limb after a branching,
 // circ1 (trans1) beyond. A serial chain is one limb.
@@ -219,6 +221,8 @@ void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep) {
     joint->sweep.segments = 0;
   }
 }
+
+namespace {
 
 std::string errorPosition(const std::string& text, std::size_t byte) {
   std::size_t line = 1;

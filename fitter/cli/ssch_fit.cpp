@@ -1,9 +1,13 @@
-// ssch-fit: fits one sphere swept convex hull per mesh file (paper Sec. V-B) and writes a JSON v1
-// collision model whose bodies provably contain every vertex of their meshes.
+// ssch-fit: fits sphere swept convex hulls (paper Sec. V-B) to mesh files or to the links of a
+// URDF robot and writes a JSON v1 collision model whose bodies provably contain every vertex of
+// their meshes (and every point of their URDF primitives).
 //
-//   ssch-fit MESH... -o MODEL.json [--points N] [--restarts 1000] [--seed 1] [--slp-starts 4]
-//            [--no-greedy] [--threads T] [--max-iterations 200] [--mesh-out DIR]
-//            [--collada-up-axis] [--quiet]
+//   ssch-fit MESH... -o MODEL.json [--split file|node|mesh] [options]
+//   ssch-fit ROBOT.urdf -o MODEL.json [--split link|file|node|mesh] [--use-visual]
+//            [--package-path NAME=DIR]... [--config FILE.json] [--acceleration A]
+//            [--deceleration B] [options]
+//   options: [--points N] [--restarts 1000] [--seed 1] [--slp-starts 4] [--no-greedy]
+//            [--threads T] [--max-iterations 200] [--mesh-out DIR] [--collada-up-axis] [--quiet]
 //
 // Every input is loaded and checked before anything is fitted; nothing is written unless every
 // body was fitted and validated. Exit code 0 on success, 2 on bad input (one line on stderr
@@ -12,17 +16,24 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "cli_support.hpp"
+#include "ssch/fit/fit_config.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/mesh_loader.hpp"
+#include "ssch/fit/mesh_split.hpp"
+#include "ssch/fit/urdf_loader.hpp"
+#include "ssch/fit/urdf_model.hpp"
 #include "ssch/mesh_export.hpp"
 #include "ssch/model_json.hpp"
 #include "ssch/support_mesh.hpp"
@@ -39,6 +50,12 @@ struct Settings {
   std::string mesh_out;
   bool collada_up_axis = false;
   bool quiet = false;
+  std::string split;  // empty: per link for a URDF, per file for meshes
+  bool use_visual = false;
+  std::vector<std::string> package_paths;
+  std::string config;
+  std::optional<double> acceleration;
+  std::optional<double> deceleration;
 };
 
 /// A one-line progress bar with ETA on stderr, redrawn at most ten times a second; only on a TTY.
@@ -82,11 +99,12 @@ class ProgressBar {
   std::mutex mutex_;
 };
 
-struct Input {
-  std::string name;
-  std::string source;
-  fit::BodyPoints points;
-};
+bool isUrdf(const std::string& file) {
+  std::string extension = std::filesystem::path(file).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".urdf";
+}
 
 void printSummary(const std::vector<fit::NamedBody>& bodies) {
   int width = 5;
@@ -109,39 +127,131 @@ void printSummary(const std::vector<fit::NamedBody>& bodies) {
               1e3 * volume, "", seconds);
 }
 
-int run(const Settings& settings) {
-  // Load and check every input first: a bad one stops the run before anything is fitted.
+/// What is to be fitted: the bodies, and for a robot its frames.
+struct Plan {
+  std::string name;
+  std::optional<fit::RobotInput> robot;  ///< a URDF input
+  std::vector<fit::BodyInput> bodies;
+  std::vector<fit::BodyPoints> points;  ///< prepared bodies, one per entry of `bodies`
+  std::vector<std::string> warnings;
+};
+
+fit::SplitMode splitMode(const Settings& settings, bool urdf) {
+  if (settings.split.empty()) return urdf ? fit::SplitMode::kLink : fit::SplitMode::kFile;
+  const fit::SplitMode mode = *fit::parseSplitMode(settings.split);  // checked by CLI11
+  if (!urdf && mode == fit::SplitMode::kLink) {
+    throw InputError("--split link: needs a .urdf input (meshes split by file, node or mesh)");
+  }
+  return mode;
+}
+
+Plan robotPlan(const Settings& settings, const fit::FitConfig& config) {
+  fit::PackagePaths packages;
+  for (const std::string& entry : settings.package_paths) {
+    packages[fit::parsePackagePath(entry).first] = fit::parsePackagePath(entry).second;
+  }
+  const std::string& file = settings.inputs.front();
+  const fit::UrdfRobot robot = fit::loadUrdf(file, packages);
+  fit::RobotOptions options;
+  options.split = splitMode(settings, true);
+  options.use_visual = settings.use_visual;
+  options.load.collada_up_axis = settings.collada_up_axis;
+  options.acceleration = settings.acceleration;
+  options.deceleration = settings.deceleration;
+  Plan plan;
+  plan.robot = fit::robotInput(robot, options);
+  plan.name = plan.robot->model.name;
+  plan.bodies = std::move(plan.robot->bodies);
+  plan.warnings = std::move(plan.robot->warnings);
+  if (plan.bodies.empty()) throw InputError(file + ": no link has geometry to fit");
+  std::vector<std::string> joints;
+  for (const Frame& frame : plan.robot->model.frames) {
+    if (frame.joint) joints.push_back(frame.joint->name);
+  }
+  std::vector<std::string> bodies;
+  for (const fit::BodyInput& body : plan.bodies) bodies.push_back(body.name);
+  fit::checkNames(config, bodies, joints);
+  fit::applyJointSettings(plan.robot->model, config, file);
+  return plan;
+}
+
+Plan meshPlan(const Settings& settings, const fit::FitConfig& config) {
   fit::LoadOptions load;
   load.collada_up_axis = settings.collada_up_axis;
-  std::vector<Input> inputs;
+  const fit::SplitMode mode = splitMode(settings, false);
+  Plan plan;
+  const std::string stem = std::filesystem::path(settings.output).stem().string();
+  plan.name = stem.empty() ? "model" : stem;
   std::set<std::string> names;
-  std::vector<std::string> warnings;  // printed once every input is known to be good
   for (const std::string& file : settings.inputs) {
     const fit::LoadedMesh mesh = fit::loadMesh(file, load);
     if (std::string warning = fit::ignoredPrimitivesWarning(mesh); !warning.empty()) {
-      warnings.push_back(std::move(warning));
+      plan.warnings.push_back(std::move(warning));
     }
-    Input input;
-    input.source = file;
-    input.points = fit::prepareBody(mesh.vertices(), file);
-    input.name = fit::uniqueName(std::filesystem::path(file).stem().string(), names);
-    inputs.push_back(std::move(input));
+    const std::string base = std::filesystem::path(file).stem().string();
+    for (fit::MeshPiece& piece : fit::splitMesh(mesh, mode, base)) {
+      fit::BodyInput body;
+      body.name = fit::uniqueName(piece.name, names);
+      body.frame = "world";
+      body.source = file;
+      body.vertices = std::move(piece.vertices);
+      plan.bodies.push_back(std::move(body));
+    }
   }
-  for (const std::string& warning : warnings) std::cerr << "ssch-fit: warning: " << warning << "\n";
+  std::vector<std::string> bodies;
+  for (const fit::BodyInput& body : plan.bodies) bodies.push_back(body.name);
+  fit::checkNames(config, bodies, {});
+  return plan;
+}
+
+int run(const Settings& settings) {
+  // Load and check every input first: a bad one stops the run before anything is fitted.
+  const bool urdf = std::any_of(settings.inputs.begin(), settings.inputs.end(), isUrdf);
+  if (urdf && settings.inputs.size() > 1) {
+    throw InputError("a .urdf input must be the only input");
+  }
+  if (!urdf && (settings.use_visual || !settings.package_paths.empty() || settings.acceleration ||
+                settings.deceleration)) {
+    throw InputError(
+        "--use-visual, --package-path, --acceleration and --deceleration need a .urdf input");
+  }
+  const fit::FitConfig config =
+      settings.config.empty() ? fit::FitConfig{} : fit::readFitConfig(settings.config);
+  Plan plan = urdf ? robotPlan(settings, config) : meshPlan(settings, config);
+  for (const fit::BodyInput& body : plan.bodies) {
+    const std::string context = urdf ? body.source + " (body '" + body.name + "')" : body.source;
+    plan.points.push_back(fit::prepareBody(body.vertices, context));
+  }
+  for (const std::string& warning : plan.warnings) {
+    std::cerr << "ssch-fit: warning: " << warning << "\n";
+  }
 
   ProgressBar bar(!settings.quiet && isatty(STDERR_FILENO));
   std::vector<fit::NamedBody> bodies;
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const std::string label = "body " + std::to_string(i + 1) + "/" +
-                              std::to_string(inputs.size()) + " " + inputs[i].name;
+  const std::size_t count = plan.bodies.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    const fit::BodyInput& input = plan.bodies[i];
+    const std::string label =
+        "body " + std::to_string(i + 1) + "/" + std::to_string(count) + " " + input.name;
     auto progress = [&](double fraction) {
-      bar.update((static_cast<double>(i) + fraction) / static_cast<double>(inputs.size()), label);
+      bar.update((static_cast<double>(i) + fraction) / static_cast<double>(count), label);
     };
-    bodies.push_back(
-        {inputs[i].name, fit::fitBody(inputs[i].points, inputs[i].source, settings.fit, progress)});
+    fit::FitOptions options = settings.fit;
+    if (auto it = config.points.find(input.name); it != config.points.end()) {
+      options.points = it->second;
+    }
+    bodies.push_back({input.name, fit::fitBody(plan.points[i], input.source, options, progress)});
   }
   bar.finish();
 
+  Model model;
+  if (plan.robot) {
+    std::vector<fit::FittedBody> fitted;
+    for (const fit::NamedBody& entry : bodies) fitted.push_back(entry.body);
+    model = fit::robotModel(plan.robot->model, plan.bodies, fitted);
+  } else {
+    model = fit::fixedBodiesModel(plan.name, bodies);
+  }
   if (!settings.mesh_out.empty()) {
     const std::filesystem::path dir(settings.mesh_out);
     std::filesystem::create_directories(dir);
@@ -150,13 +260,18 @@ int run(const Settings& settings) {
                    dir / (entry.name + ".obj"));
     }
   }
-  const std::string model_name = std::filesystem::path(settings.output).stem().string();
-  writeModel(fit::fixedBodiesModel(model_name.empty() ? "model" : model_name, bodies),
-             settings.output);
+  writeModel(model, settings.output);
   if (!settings.quiet) {
     printSummary(bodies);
-    std::printf("wrote %s (%zu bodies, every vertex validated exactly)\n", settings.output.c_str(),
-                bodies.size());
+    std::printf("wrote %s (%zu bodies", settings.output.c_str(), bodies.size());
+    if (plan.robot) {
+      std::size_t adjacent = 0;
+      for (const IgnorePair& pair : model.ignore_pairs) adjacent += pair.reason == "adjacent";
+      std::printf(" on %zu frames, %zu ignore pairs: %zu adjacent, %zu overlapping at zero",
+                  model.frames.size(), model.ignore_pairs.size(), adjacent,
+                  model.ignore_pairs.size() - adjacent);
+    }
+    std::printf("; every vertex validated exactly)\n");
   }
   return 0;
 }
@@ -166,7 +281,7 @@ int run(const Settings& settings) {
 int main(int argc, char** argv) {
   CLI::App app{"ssch-fit: fit sphere swept convex hulls to meshes (paper Sec. V-B)"};
   Settings s;
-  app.add_option("inputs", s.inputs, "mesh files (any format assimp reads), one body each")
+  app.add_option("inputs", s.inputs, "mesh files (any format assimp reads), or one robot .urdf")
       ->required();
   app.add_option("-o,--output", s.output, "collision model to write (JSON v1)")->required();
   app.add_option("--points", s.fit.points, "generating points per body")
@@ -196,6 +311,23 @@ int main(int argc, char** argv) {
   app.add_flag("--no-greedy", no_greedy,
                "no SLP from the greedy start (with --slp-starts 1: the paper's method)");
   app.add_flag("--quiet", s.quiet, "no progress bar and no summary");
+  app.add_option("--split", s.split,
+                 "bodies: per URDF link (default for a URDF), per file or URDF element (default "
+                 "for meshes), per node, per mesh")
+      ->check(CLI::IsMember({"link", "file", "node", "mesh"}));
+  app.add_flag("--use-visual", s.use_visual,
+               "URDF links without collision geometry use their visual geometry");
+  app.add_option("--package-path", s.package_paths,
+                 "NAME=DIR: where package://NAME/ is (repeatable; overrides ROS_PACKAGE_PATH)");
+  app.add_option("--config", s.config,
+                 "JSON file: per-body points, per-joint sweep, acceleration, deceleration, "
+                 "uncertainty, velocity");
+  app.add_option("--acceleration", s.acceleration,
+                 "a_max written into every joint (default: none, ssch-check's apply)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--deceleration", s.deceleration,
+                 "a_B written into every joint (default: none, ssch-check's apply)")
+      ->check(CLI::PositiveNumber);
   if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-fit"); code >= 0) {
     return code;
   }

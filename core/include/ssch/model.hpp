@@ -83,6 +83,12 @@ struct Model {
 /// Deepest frame tree accepted; deeper trees are refused as hostile input.
 inline constexpr int kMaxFrameDepth = 1000;
 
+/// Sets DESIGN.md's default sweep operator on every joint i with !has_sweep[i]: circ2 (trans2 for
+/// prismatic joints) on the trunk below the first branching of the tree and on the first three
+/// joints of every limb after a branching, circ1 (trans1) beyond; a serial chain is one limb.
+/// `model` must have a sound frame tree (validateModel's structure checks).
+void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep);
+
 /// Checks what the types alone cannot: unique frame, joint and body names; exactly one root; every
 /// parent exists; no cycles; depth <= kMaxFrameDepth; bodies on existing frames; ignore pairs name
 /// existing bodies; mimic masters exist, are not themselves mimics, and are not the joint itself;

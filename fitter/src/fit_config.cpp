@@ -1,0 +1,141 @@
+#include "ssch/fit/fit_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "ssch/fit/fitter.hpp"
+
+namespace ssch::fit {
+namespace {
+
+using Json = nlohmann::json;
+
+/// JSON pointer escaping of one key (RFC 6901).
+std::string escape(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& path,
+                       const std::string& what) {
+  throw InputError(source + ": " + (path.empty() ? std::string("/") : path) + ": " + what);
+}
+
+const Json& object(const Json& value, const std::string& source, const std::string& path,
+                   std::initializer_list<const char*> allowed) {
+  if (!value.is_object()) fail(source, path, "expected an object");
+  if (allowed.size() == 0) return value;
+  for (const auto& [key, member] : value.items()) {
+    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
+        allowed.end()) {
+      fail(source, path + "/" + escape(key), "unknown field");
+    }
+  }
+  return value;
+}
+
+double finiteNumber(const Json& value, const std::string& source, const std::string& path,
+                    bool positive) {
+  if (!value.is_number()) fail(source, path, "expected a number");
+  const double x = value.get<double>();
+  if (!std::isfinite(x) || (positive ? x <= 0.0 : x < 0.0)) {
+    fail(source, path, positive ? "expected a positive number" : "expected a number >= 0");
+  }
+  return x;
+}
+
+}  // namespace
+
+FitConfig parseFitConfig(const std::string& text, const std::string& source) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  FitConfig config;
+  config.source = source;
+  object(root, source, "", {"bodies", "joints"});
+  if (const auto bodies = root.find("bodies"); bodies != root.end()) {
+    object(*bodies, source, "/bodies", {});
+    for (const auto& [name, entry] : bodies->items()) {
+      const std::string path = "/bodies/" + escape(name);
+      object(entry, source, path, {"points"});
+      if (const auto points = entry.find("points"); points != entry.end()) {
+        if (!points->is_number_integer() || points->get<long long>() < 1 ||
+            points->get<long long>() > kMaxPoints) {
+          fail(source, path + "/points", "expected an integer in 1.." + std::to_string(kMaxPoints));
+        }
+        config.points[name] = points->get<int>();
+      }
+    }
+  }
+  if (const auto joints = root.find("joints"); joints != root.end()) {
+    object(*joints, source, "/joints", {});
+    for (const auto& [name, entry] : joints->items()) {
+      const std::string path = "/joints/" + escape(name);
+      object(entry, source, path,
+             {"sweep", "acceleration", "deceleration", "uncertainty", "velocity"});
+      JointSettings settings;
+      if (const auto sweep = entry.find("sweep"); sweep != entry.end()) {
+        if (!sweep->is_string()) fail(source, path + "/sweep", "expected a string");
+        settings.sweep = parseSweepOperator(sweep->get<std::string>());
+        if (!settings.sweep) {
+          fail(source, path + "/sweep",
+               "expected circ1, circ2, circS:N, trans1 or trans2, got '" +
+                   sweep->get<std::string>() + "'");
+        }
+      }
+      auto number = [&](const char* key, std::optional<double>& out, bool positive) {
+        if (const auto it = entry.find(key); it != entry.end()) {
+          out = finiteNumber(*it, source, path + "/" + key, positive);
+        }
+      };
+      number("acceleration", settings.acceleration, true);
+      number("deceleration", settings.deceleration, true);
+      number("uncertainty", settings.uncertainty, false);
+      number("velocity", settings.velocity, true);
+      config.joints[name] = settings;
+    }
+  }
+  return config;
+}
+
+FitConfig readFitConfig(const std::filesystem::path& file) {
+  const std::string source = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(source + ": cannot open the file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parseFitConfig(text, source);
+}
+
+void checkNames(const FitConfig& config, const std::vector<std::string>& bodies,
+                const std::vector<std::string>& joints) {
+  auto known = [](const std::vector<std::string>& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  for (const auto& [name, points] : config.points) {
+    if (!known(bodies, name)) {
+      fail(config.source, "/bodies/" + escape(name), "no body '" + name + "' in the model");
+    }
+  }
+  for (const auto& [name, settings] : config.joints) {
+    if (!known(joints, name)) {
+      fail(config.source, "/joints/" + escape(name), "no joint '" + name + "' in the model");
+    }
+  }
+}
+
+}  // namespace ssch::fit

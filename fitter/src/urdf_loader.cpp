@@ -1,0 +1,403 @@
+#include "ssch/fit/urdf_loader.hpp"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+namespace ssch::fit {
+namespace {
+
+/// Larger URDF files are refused as hostile input.
+constexpr std::uintmax_t kMaxUrdfBytes = 256u << 20;
+
+std::string number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+/// Keeps urdfdom's messages (it reports through console_bridge) off the terminal while it
+/// parses, and keeps its errors for our one-line message.
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  CapturedLog() { console_bridge::useOutputHandler(this); }
+  ~CapturedLog() override { console_bridge::restorePreviousOutputHandler(); }
+  CapturedLog(const CapturedLog&) = delete;
+  CapturedLog& operator=(const CapturedLog&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (!errors_.empty()) errors_ += "; ";
+    errors_ += text;
+  }
+  /// urdfdom's errors, innermost first (it adds the link or joint on the way out).
+  const std::string& errors() const { return errors_; }
+
+ private:
+  std::string errors_;
+};
+
+std::string oneLine(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+std::string readText(const std::filesystem::path& file, const std::string& source) {
+  std::error_code error;
+  const auto status = std::filesystem::status(file, error);
+  if (error || !std::filesystem::exists(status)) throw InputError(source + ": no such file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(source + ": not a regular file");
+  if (std::filesystem::file_size(file, error) > kMaxUrdfBytes) {
+    throw InputError(source + ": the file is larger than 256 MiB");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(source + ": cannot open the file");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.empty()) throw InputError(source + ": the file is empty");
+  return text;
+}
+
+/// Link and joint names in document order (urdfdom's maps are sorted by name).
+void documentOrder(const std::string& text, std::vector<std::string>& links,
+                   std::vector<std::string>& joints) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (robot == nullptr) return;  // urdfdom has accepted it, so this does not happen
+  for (const TiXmlElement* e = robot->FirstChildElement(); e != nullptr;
+       e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (name == nullptr) continue;
+    const std::string tag = e->Value();
+    if (tag == "link") links.emplace_back(name);
+    if (tag == "joint") joints.emplace_back(name);
+  }
+}
+
+Pose toPose(const urdf::Pose& pose, const std::string& where) {
+  const Vec3 t(pose.position.x, pose.position.y, pose.position.z);
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  if (!t.allFinite() || !q.coeffs().allFinite()) {
+    throw InputError(where + ": the origin is not finite");
+  }
+  Pose out = Pose::Identity();
+  out.translation() = t;
+  out.linear() = q.normalized().toRotationMatrix();
+  return out;
+}
+
+bool isSchemeFree(const std::string& path) {
+  return path.find("://") == std::string::npos;
+}
+
+/// The package's folder, or empty when it cannot be found.
+std::filesystem::path findPackage(const std::string& name, const std::filesystem::path& urdf_dir,
+                                  const PackagePaths& packages) {
+  if (auto it = packages.find(name); it != packages.end()) return it->second;
+  std::error_code error;
+  if (const char* ros = std::getenv("ROS_PACKAGE_PATH"); ros != nullptr) {
+    std::stringstream entries(ros);
+    for (std::string entry; std::getline(entries, entry, ':');) {
+      if (entry.empty()) continue;
+      const std::filesystem::path dir(entry);
+      if (std::filesystem::is_directory(dir / name, error)) return dir / name;
+      if (dir.filename() == name && std::filesystem::is_directory(dir, error)) return dir;
+    }
+  }
+  for (std::filesystem::path dir = std::filesystem::absolute(urdf_dir, error); !dir.empty();
+       dir = dir.parent_path()) {
+    if (dir.filename() == name) return dir;
+    if (dir == dir.parent_path()) break;
+  }
+  return {};
+}
+
+/// Resolves a mesh filename; on failure returns empty and sets `problem`.
+std::filesystem::path resolveMesh(const std::string& filename,
+                                  const std::filesystem::path& urdf_dir,
+                                  const PackagePaths& packages, std::string& problem) {
+  constexpr std::string_view kPackage = "package://";
+  constexpr std::string_view kFile = "file://";
+  if (filename.rfind(kPackage, 0) == 0) {
+    const std::string rest = filename.substr(kPackage.size());
+    const std::size_t slash = rest.find('/');
+    const std::string name = rest.substr(0, slash);
+    if (name.empty() || slash == std::string::npos) {
+      problem = "malformed package path";
+      return {};
+    }
+    const std::filesystem::path dir = findPackage(name, urdf_dir, packages);
+    if (dir.empty()) {
+      problem = "package '" + name + "' not found (give --package-path " + name + "=DIR)";
+      return {};
+    }
+    return dir / rest.substr(slash + 1);
+  }
+  if (filename.rfind(kFile, 0) == 0) return std::filesystem::path(filename.substr(kFile.size()));
+  if (!isSchemeFree(filename)) {
+    problem = "unsupported URI scheme";
+    return {};
+  }
+  const std::filesystem::path path(filename);
+  return path.is_absolute() ? path : urdf_dir / path;
+}
+
+UrdfGeometry toGeometry(const urdf::Geometry* geometry, const urdf::Pose& origin,
+                        const std::string& name, const std::string& where,
+                        const std::filesystem::path& urdf_dir, const PackagePaths& packages) {
+  if (geometry == nullptr) throw InputError(where + ": no geometry");
+  UrdfGeometry out;
+  out.origin = toPose(origin, where);
+  out.name = name;
+  auto positive = [&](double value, const std::string& what) {
+    if (!std::isfinite(value) || value <= 0.0) {
+      throw InputError(where + ": " + what + " must be positive and finite, got " + number(value));
+    }
+    return value;
+  };
+  switch (geometry->type) {
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+      out.kind = UrdfGeometry::Kind::kMesh;
+      out.filename = mesh.filename;
+      out.scale = Vec3(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      if (!out.scale.allFinite() || out.scale.minCoeff() <= 0.0) {
+        throw InputError(where + ": mesh '" + mesh.filename +
+                         "': the scale must be positive and finite");
+      }
+      std::string problem;
+      out.file = resolveMesh(mesh.filename, urdf_dir, packages, problem);
+      if (out.file.empty()) out.problem = where + ": mesh '" + mesh.filename + "': " + problem;
+      break;
+    }
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*geometry);
+      out.kind = UrdfGeometry::Kind::kBox;
+      out.size = Vec3(positive(box.dim.x, "the box size"), positive(box.dim.y, "the box size"),
+                      positive(box.dim.z, "the box size"));
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*geometry);
+      out.kind = UrdfGeometry::Kind::kCylinder;
+      out.radius = positive(cylinder.radius, "the cylinder radius");
+      out.length = positive(cylinder.length, "the cylinder length");
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      const auto& sphere = static_cast<const urdf::Sphere&>(*geometry);
+      out.kind = UrdfGeometry::Kind::kSphere;
+      out.radius = positive(sphere.radius, "the sphere radius");
+      break;
+    }
+  }
+  return out;
+}
+
+template <class Element>
+std::vector<UrdfGeometry> toGeometries(const std::vector<std::shared_ptr<Element>>& elements,
+                                       const std::string& where, const std::string& kind,
+                                       const std::filesystem::path& urdf_dir,
+                                       const PackagePaths& packages) {
+  std::vector<UrdfGeometry> out;
+  for (std::size_t k = 0; k < elements.size(); ++k) {
+    if (!elements[k]) continue;
+    const std::string at = where + " " + kind + " " + std::to_string(k);
+    out.push_back(toGeometry(elements[k]->geometry.get(), elements[k]->origin, elements[k]->name,
+                             at, urdf_dir, packages));
+  }
+  return out;
+}
+
+std::string jointType(const urdf::Joint& joint, const std::string& where) {
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    case urdf::Joint::FLOATING:
+      throw InputError(where +
+                       ": floating joints are not supported (the model is one tree of "
+                       "revolute, continuous, prismatic and fixed joints)");
+    case urdf::Joint::PLANAR:
+      throw InputError(where +
+                       ": planar joints are not supported (the model is one tree of "
+                       "revolute, continuous, prismatic and fixed joints)");
+    default:
+      throw InputError(where + ": unknown joint type");
+  }
+}
+
+UrdfJoint toJoint(const urdf::Joint& joint, const std::string& source) {
+  const std::string where = source + ": joint '" + joint.name + "'";
+  UrdfJoint out;
+  out.name = joint.name;
+  out.type = jointType(joint, where);
+  out.parent = joint.parent_link_name;
+  out.child = joint.child_link_name;
+  out.origin = toPose(joint.parent_to_joint_origin_transform, where);
+  if (out.type == "fixed") return out;
+  const Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!axis.allFinite()) throw InputError(where + ": the axis is not finite");
+  if (axis.norm() < 1e-9) throw InputError(where + ": the axis is zero");
+  out.axis = axis.normalized();
+  if (joint.limits) {
+    const urdf::JointLimits& limits = *joint.limits;
+    if (out.type != "continuous") {
+      if (!std::isfinite(limits.lower) || !std::isfinite(limits.upper)) {
+        throw InputError(where + ": the limits are not finite");
+      }
+      if (limits.lower > limits.upper) {
+        throw InputError(where + ": lower limit " + number(limits.lower) + " above upper limit " +
+                         number(limits.upper));
+      }
+      out.lower = limits.lower;
+      out.upper = limits.upper;
+    }
+    if (std::isnan(limits.velocity) || limits.velocity < 0.0 || std::isinf(limits.velocity)) {
+      throw InputError(where + ": the velocity limit must be >= 0 and finite, got " +
+                       number(limits.velocity));
+    }
+    if (limits.velocity > 0.0) out.velocity = limits.velocity;
+  } else if (out.type != "continuous") {
+    throw InputError(where + ": no <limit>");
+  }
+  return out;
+}
+
+/// Resolves mimic chains to independent masters; refuses unknown masters, fixed masters and
+/// cycles.
+void resolveMimics(const urdf::ModelInterface& model, std::vector<UrdfJoint>& joints,
+                   const std::string& source) {
+  std::map<std::string, const UrdfJoint*> by_name;
+  for (const UrdfJoint& joint : joints) by_name[joint.name] = &joint;
+  std::vector<std::optional<Mimic>> resolved(joints.size());
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    Mimic mimic;  // q_i = multiplier * q_master + offset
+    mimic.joint = joints[i].name;
+    std::set<std::string> seen = {joints[i].name};
+    for (;;) {
+      const urdf::JointConstSharedPtr at = model.getJoint(mimic.joint);
+      if (!at || !at->mimic) break;
+      const std::string where = source + ": joint '" + at->name + "'";
+      const urdf::JointMimic& m = *at->mimic;
+      if (!std::isfinite(m.multiplier) || !std::isfinite(m.offset)) {
+        throw InputError(where + ": the mimic multiplier and offset must be finite");
+      }
+      const auto master = by_name.find(m.joint_name);
+      if (master == by_name.end()) {
+        throw InputError(where + ": mimics unknown joint '" + m.joint_name + "'");
+      }
+      if (master->second->type == "fixed") {
+        throw InputError(where + ": mimics fixed joint '" + m.joint_name + "'");
+      }
+      if (!seen.insert(m.joint_name).second) {
+        throw InputError(source + ": joint '" + joints[i].name + "': mimic cycle through '" +
+                         m.joint_name + "'");
+      }
+      // q_at = m.multiplier * q_next + m.offset, composed into q_i.
+      mimic.offset += mimic.multiplier * m.offset;
+      mimic.multiplier *= m.multiplier;
+      mimic.joint = m.joint_name;
+    }
+    if (mimic.joint != joints[i].name) resolved[i] = mimic;
+  }
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (resolved[i] && joints[i].type == "fixed") continue;  // a fixed joint does not move
+    joints[i].mimic = resolved[i];
+  }
+}
+
+}  // namespace
+
+std::string UrdfGeometry::describe() const {
+  switch (kind) {
+    case Kind::kMesh:
+      return filename;
+    case Kind::kBox:
+      return "box " + number(size.x()) + " x " + number(size.y()) + " x " + number(size.z());
+    case Kind::kCylinder:
+      return "cylinder r " + number(radius) + " l " + number(length);
+    case Kind::kSphere:
+      return "sphere r " + number(radius);
+  }
+  return {};
+}
+
+std::pair<std::string, std::filesystem::path> parsePackagePath(const std::string& entry) {
+  const std::size_t eq = entry.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == entry.size()) {
+    throw InputError("--package-path '" + entry + "': expected NAME=DIR");
+  }
+  return {entry.substr(0, eq), std::filesystem::path(entry.substr(eq + 1))};
+}
+
+UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packages) {
+  const std::string source = file.string();
+  const std::string text = readText(file, source);
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    const CapturedLog log;
+    try {
+      model = urdf::parseURDF(text);
+    } catch (const std::exception& e) {
+      throw InputError(source + ": not a valid URDF: " + oneLine(e.what()));
+    }
+    if (!model) {
+      const std::string why = log.errors().empty() ? "urdfdom rejected it" : log.errors();
+      throw InputError(source + ": not a valid URDF: " + oneLine(why));
+    }
+  }
+  if (!model->getRoot()) throw InputError(source + ": not a valid URDF: no root link");
+
+  UrdfRobot robot;
+  robot.name = model->getName();
+  robot.source = source;
+  robot.root = model->getRoot()->name;
+  std::vector<std::string> link_order;
+  std::vector<std::string> joint_order;
+  documentOrder(text, link_order, joint_order);
+  const std::filesystem::path dir = file.parent_path();
+
+  for (const std::string& name : link_order) {
+    const urdf::LinkConstSharedPtr link = model->getLink(name);
+    if (!link) continue;
+    const std::string where = source + ": link '" + name + "'";
+    UrdfLink out;
+    out.name = name;
+    out.collision = toGeometries(link->collision_array, where, "collision", dir, packages);
+    if (out.collision.empty() && link->collision) {
+      out.collision = toGeometries(std::vector{link->collision}, where, "collision", dir, packages);
+    }
+    out.visual = toGeometries(link->visual_array, where, "visual", dir, packages);
+    if (out.visual.empty() && link->visual) {
+      out.visual = toGeometries(std::vector{link->visual}, where, "visual", dir, packages);
+    }
+    robot.links.push_back(std::move(out));
+  }
+  for (const std::string& name : joint_order) {
+    const urdf::JointConstSharedPtr joint = model->getJoint(name);
+    if (joint) robot.joints.push_back(toJoint(*joint, source));
+  }
+  if (robot.links.size() != model->links_.size() || robot.joints.size() != model->joints_.size()) {
+    throw InputError(source + ": duplicate link or joint names");
+  }
+  resolveMimics(*model, robot.joints, source);
+  return robot;
+}
+
+}  // namespace ssch::fit

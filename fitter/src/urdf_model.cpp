@@ -1,0 +1,243 @@
+#include "ssch/fit/urdf_model.hpp"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "ssch/fit/ignore_pairs.hpp"
+
+namespace ssch::fit {
+namespace {
+
+/// Where each link ended up: its model frame and the link frame's pose in it.
+struct LinkPlace {
+  std::string frame;
+  Pose pose = Pose::Identity();
+};
+
+nlohmann::json originJson(const Origin& origin) {
+  return {{"xyz", {origin.xyz.x(), origin.xyz.y(), origin.xyz.z()}},
+          {"rpy", {origin.rpy.x(), origin.rpy.y(), origin.rpy.z()}}};
+}
+
+JointType modelJointType(const std::string& type) {
+  if (type == "continuous") return JointType::kContinuous;
+  if (type == "prismatic") return JointType::kPrismatic;
+  return JointType::kRevolute;
+}
+
+/// Walks the tree from the root (joints in file order) and builds the frames.
+std::map<std::string, LinkPlace> buildFrames(const UrdfRobot& robot, const RobotOptions& options,
+                                             Model& model) {
+  std::map<std::string, std::vector<const UrdfJoint*>> children;
+  for (const UrdfJoint& joint : robot.joints) children[joint.parent].push_back(&joint);
+  std::map<std::string, LinkPlace> place;
+  place[robot.root] = {robot.root, Pose::Identity()};
+  std::vector<std::string> pending = {robot.root};
+  std::map<std::string, Frame> frames;
+  while (!pending.empty()) {
+    const std::string link = pending.back();
+    pending.pop_back();
+    for (const UrdfJoint* joint : children[link]) {
+      const LinkPlace& parent = place.at(link);
+      const Pose pose = parent.pose * joint->origin;
+      if (joint->type == "fixed") {
+        place[joint->child] = {parent.frame, pose};
+      } else {
+        place[joint->child] = {joint->child, Pose::Identity()};
+        Frame frame;
+        frame.name = joint->child;
+        frame.parent = parent.frame;
+        frame.origin = toOrigin(pose);
+        Joint j;
+        j.name = joint->name;
+        j.type = modelJointType(joint->type);
+        j.axis = joint->axis;
+        j.lower = joint->lower;
+        j.upper = joint->upper;
+        j.velocity = joint->velocity.value_or(0.0);
+        j.acceleration = options.acceleration;
+        j.deceleration = options.deceleration;
+        j.mimic = joint->mimic;
+        frame.joint = j;
+        frames[joint->name] = frame;
+      }
+      pending.push_back(joint->child);
+    }
+  }
+  Frame root;
+  root.name = robot.root;
+  model.frames.push_back(root);
+  for (const UrdfJoint& joint : robot.joints) {
+    if (auto it = frames.find(joint.name); it != frames.end()) model.frames.push_back(it->second);
+  }
+  return place;
+}
+
+/// Vertices of one element in its link's frame.
+class ElementVertices {
+ public:
+  ElementVertices(const RobotOptions& options, std::vector<std::string>& warnings)
+      : options_(options), warnings_(warnings) {}
+
+  /// Pieces of the element (one unless a mesh is split per node or mesh), in the link frame.
+  std::vector<MeshPiece> pieces(const UrdfGeometry& element, const std::string& where,
+                                const std::string& base) {
+    std::vector<MeshPiece> out;
+    switch (element.kind) {
+      case UrdfGeometry::Kind::kMesh:
+        out = splitMesh(mesh(element, where), options_.split, base);
+        break;
+      case UrdfGeometry::Kind::kBox:
+        out.push_back({base, boxVertices(element.size)});
+        break;
+      case UrdfGeometry::Kind::kCylinder:
+        out.push_back(
+            {base, cylinderVertices(element.radius, element.length, options_.primitive_tolerance)});
+        break;
+      case UrdfGeometry::Kind::kSphere:
+        out.push_back({base, sphereVertices(element.radius, options_.primitive_tolerance)});
+        break;
+    }
+    const Eigen::DiagonalMatrix<double, 3> scale(element.scale);
+    for (MeshPiece& piece : out) {
+      for (Vec3& v : piece.vertices) v = element.origin * (scale * v);
+    }
+    if (out.size() == 1) out.front().name = base;
+    return out;
+  }
+
+ private:
+  const LoadedMesh& mesh(const UrdfGeometry& element, const std::string& where) {
+    if (!element.problem.empty()) throw InputError(element.problem);
+    const std::string key = element.file.lexically_normal().string();
+    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    try {
+      LoadedMesh loaded = loadMesh(element.file, options_.load);
+      if (std::string warning = ignoredPrimitivesWarning(loaded); !warning.empty()) {
+        warnings_.push_back(where + ": " + warning);
+      }
+      return cache_.emplace(key, std::move(loaded)).first->second;
+    } catch (const InputError& e) {
+      throw InputError(where + ": mesh '" + element.filename + "': " + e.what());
+    }
+  }
+
+  const RobotOptions& options_;
+  std::vector<std::string>& warnings_;
+  std::map<std::string, LoadedMesh> cache_;
+};
+
+}  // namespace
+
+Origin toOrigin(const Pose& pose) {
+  // R = Rz(yaw) Ry(pitch) Rx(roll) (kinematics.hpp); R(2,0) = -sin(pitch).
+  const Eigen::Matrix3d r = pose.linear();
+  Origin origin;
+  origin.xyz = pose.translation();
+  const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
+  const double pitch = std::atan2(-r(2, 0), cos_pitch);
+  if (cos_pitch > 1e-12) {
+    origin.rpy = Vec3(std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0)));
+  } else {  // gimbal lock: only yaw - roll (pitch = +90 deg) or yaw + roll is defined
+    origin.rpy = Vec3(0.0, pitch, std::atan2(-r(0, 1), r(1, 1)));
+  }
+  origin.rpy = origin.rpy.array() + 0.0;  // -0 -> +0: the model file shows no "-0.0"
+  return origin;
+}
+
+RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
+  RobotInput out;
+  out.model.name = robot.name.empty() ? std::string("robot") : robot.name;
+  const std::map<std::string, LinkPlace> place = buildFrames(robot, options, out.model);
+  ElementVertices vertices(options, out.warnings);
+  for (const UrdfLink& link : robot.links) {
+    const std::string where = robot.source + ": link '" + link.name + "'";
+    const bool visual = link.collision.empty() && options.use_visual && !link.visual.empty();
+    const std::vector<UrdfGeometry>& elements = visual ? link.visual : link.collision;
+    if (elements.empty()) {
+      out.warnings.push_back(where + ": no collision geometry" +
+                             std::string(options.use_visual ? " nor visual geometry" : "") +
+                             ", skipped" +
+                             (options.use_visual ? "" : " (--use-visual uses visual geometry)"));
+      continue;
+    }
+    const LinkPlace& at = place.at(link.name);
+    nlohmann::json record = {{"link", link.name},
+                             {"geometry", visual ? "visual" : "collision"},
+                             {"link_origin", originJson(toOrigin(at.pose))}};
+    std::vector<BodyInput> bodies;
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+      const UrdfGeometry& element = elements[k];
+      std::string base = link.name;
+      if (options.split != SplitMode::kLink && elements.size() > 1) {
+        base = element.name.empty() ? link.name + "_" + std::to_string(k + 1) : element.name;
+      }
+      const std::string element_where =
+          where + (visual ? " visual " : " collision ") + std::to_string(k);
+      for (MeshPiece& piece : vertices.pieces(element, element_where, base)) {
+        for (Vec3& v : piece.vertices) v = at.pose * v;
+        if (options.split == SplitMode::kLink && !bodies.empty()) {
+          BodyInput& body = bodies.front();
+          body.source += " + " + element.describe();
+          body.vertices.insert(body.vertices.end(), piece.vertices.begin(), piece.vertices.end());
+          continue;
+        }
+        bodies.push_back(
+            {piece.name, at.frame, element.describe(), std::move(piece.vertices), record});
+      }
+    }
+    for (BodyInput& body : bodies) out.bodies.push_back(std::move(body));
+  }
+  // Unique names in body order (an element name may repeat a link name).
+  std::set<std::string> used;
+  for (BodyInput& body : out.bodies) body.name = uniqueName(body.name, used);
+  return out;
+}
+
+void applyJointSettings(Model& model, const FitConfig& config, const std::string& urdf_source) {
+  std::vector<bool> has_sweep(model.frames.size(), false);
+  for (std::size_t i = 0; i < model.frames.size(); ++i) {
+    auto& joint = model.frames[i].joint;
+    if (!joint) continue;
+    if (auto it = config.joints.find(joint->name); it != config.joints.end()) {
+      const JointSettings& s = it->second;
+      if (s.sweep) {
+        joint->sweep = *s.sweep;
+        has_sweep[i] = true;
+      }
+      if (s.acceleration) joint->acceleration = s.acceleration;
+      if (s.deceleration) joint->deceleration = s.deceleration;
+      if (s.uncertainty) joint->uncertainty = *s.uncertainty;
+      if (s.velocity) joint->velocity = *s.velocity;
+    }
+    if (!(joint->velocity > 0.0)) {
+      throw InputError(urdf_source + ": joint '" + joint->name +
+                       "': no velocity limit (give one in --config: joints." + joint->name +
+                       ".velocity)");
+    }
+  }
+  applyDefaultSweeps(model, has_sweep);
+}
+
+Model robotModel(const Model& frames, const std::vector<BodyInput>& inputs,
+                 const std::vector<FittedBody>& fitted) {
+  Model model = frames;
+  model.bodies.clear();
+  model.ignore_pairs.clear();
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    Body body;
+    body.name = inputs[i].name;
+    body.frame = inputs[i].frame;
+    body.shape = fitted.at(i).shape;
+    body.fit = fitJson(fitted[i].stats);
+    for (const auto& [key, value] : inputs[i].record.items()) body.fit[key] = value;
+    model.bodies.push_back(std::move(body));
+  }
+  validateModel(model, model.name);
+  model.ignore_pairs = defaultIgnorePairs(model);
+  validateModel(model, model.name);
+  return model;
+}
+
+}  // namespace ssch::fit
