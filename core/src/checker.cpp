@@ -14,8 +14,8 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // real-time cycle anyway, and a model that asks for them most likely uses circ2 (or circS) on
 // too many joints of a chain.
 constexpr std::uint64_t kMaxVolumePoints = 1u << 20;
-constexpr std::uint64_t kFlopsChangePerPoint = 12;  // eq. 30: difference, norm, max
-constexpr std::uint64_t kFlopsBoundUpdate = 3;      // eq. 31
+constexpr std::uint64_t kFlopsChange = 8;       // eq. 30 per volume, besides applySweep's share
+constexpr std::uint64_t kFlopsBoundUpdate = 6;  // eq. 31 with its rounding allowance
 
 int stepsToAncestor(const Kinematics& kinematics, int frame, int ancestor) {
   int steps = 0;
@@ -97,8 +97,6 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
     std::copy(model_.bodies[i].shape.points().begin(), model_.bodies[i].shape.points().end(),
               points_.begin() + own.offset);
   }
-  previous_points_ = points_;
-  previous_radius_.assign(volumes_.size(), 0.0);
   for (int i = 0; i < body_count; ++i) {
     double max2 = 0.0;
     for (const Vec3& p : model_.bodies[i].shape.points()) max2 = std::max(max2, p.squaredNorm());
@@ -148,7 +146,7 @@ void Checker::reset() noexcept {
   round_robin_ = 0;
 }
 
-void Checker::sweepAll(std::span<const double> q, std::span<const double> qd,
+void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bool measure,
                        std::uint64_t& flops) {
   intervals_.compute(q, qd, frame_intervals_);
   for (int f = 0; f < kinematics_.frameCount(); ++f) {
@@ -159,30 +157,26 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd,
     for (std::size_t k = 1; k < chain.size(); ++k) {
       const SweptVolume& in = volumes_[chain[k - 1]];
       SweptVolume& out = volumes_[chain[k]];
-      // The step from in.frame to its parent (= out.frame): its joint, then its origin.
+      // The step from in.frame to its parent (= out.frame): its joint, then its origin. The
+      // output overwrites last cycle's points of the volume in place; where eq. 30 is needed,
+      // applySweep measures their moves on the way.
+      const bool change = measure && out.used;
+      double max_move = 0.0;
       const SweepOutput swept = applySweep(
           joint_sweeps_[in.frame], std::span<const Vec3>(points_.data() + in.offset, in.count),
-          in.radius, in.norm_bound, std::span<Vec3>(points_.data() + out.offset, out.count), flops);
+          in.radius, in.norm_bound, std::span<Vec3>(points_.data() + out.offset, out.count), flops,
+          change ? &max_move : nullptr);
+      if (change) {
+        // eq. 30. max_move carries a relative rounding error of a few eps (differences, squared
+        // norm, square root; each rounds relative to its own result), the radius difference and
+        // the sum one eps each of their operands: 8 eps (max_move + r + r') covers them all.
+        const double delta = max_move + (swept.radius - out.radius);
+        out.change = std::max(delta, 0.0) + 8.0 * kEpsilon * (max_move + swept.radius + out.radius);
+        flops += kFlopsChange;
+      }
       out.radius = swept.radius;
       out.norm_bound = swept.norm_bound;
     }
-  }
-}
-
-void Checker::updateChanges(std::uint64_t& flops) {
-  for (std::size_t v = 0; v < volumes_.size(); ++v) {
-    SweptVolume& volume = volumes_[v];
-    double max_move = 0.0;
-    double max_norm = 0.0;
-    for (std::uint32_t l = volume.offset; l < volume.offset + volume.count; ++l) {
-      max_move = std::max(max_move, (points_[l] - previous_points_[l]).norm());
-      max_norm =
-          std::max(max_norm, std::abs(points_[l].maxCoeff()) + std::abs(points_[l].minCoeff()));
-    }
-    flops += volume.count * kFlopsChangePerPoint;
-    // eq. 30, plus the rounding of the subtraction and the norm.
-    const double change = max_move + volume.radius - previous_radius_[v];
-    volume.change = std::max(change, 0.0) + 8.0 * kEpsilon * (max_norm + volume.radius);
   }
 }
 
@@ -230,7 +224,9 @@ void Checker::runRealtime(CycleResult& result) {
     for (std::size_t p = 0; p < pairs_.size(); ++p) {  // eq. 31
       const double shrink =
           volumes_[pairs_[p].volume_a].change + volumes_[pairs_[p].volume_b].change;
-      bounds_[p] = std::max(bounds_[p] - shrink, 0.0);
+      // Both the sum and the difference round by at most eps/2 of their results, which are
+      // below D + shrink: 2 eps (D + shrink) keeps the bound below the exact eq. 31 value.
+      bounds_[p] = std::max(bounds_[p] - shrink - 2.0 * kEpsilon * (bounds_[p] + shrink), 0.0);
     }
     result.sweep_flops += kFlopsBoundUpdate * pairs_.size();
   }
@@ -263,13 +259,8 @@ CycleResult Checker::cycle(std::span<const double> q, std::span<const double> qd
                            CheckMode mode) noexcept {
   CycleResult result;
   ++cycle_number_;
+  sweepAll(q, qd, mode == CheckMode::kRealtime && has_previous_, result.sweep_flops);
   if (mode == CheckMode::kRealtime) {
-    std::swap(points_, previous_points_);  // swaps buffers; both keep the bodies' own points
-    for (std::size_t v = 0; v < volumes_.size(); ++v) previous_radius_[v] = volumes_[v].radius;
-  }
-  sweepAll(q, qd, result.sweep_flops);
-  if (mode == CheckMode::kRealtime) {
-    if (has_previous_) updateChanges(result.sweep_flops);
     runRealtime(result);
     has_previous_ = true;
   } else {

@@ -1,6 +1,9 @@
 #include "ssch/ssch.hpp"
 
+#include "lanes.hpp"
+
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace ssch {
@@ -25,18 +28,35 @@ Ssch::Ssch(std::vector<Vec3> points, double radius, const std::string& context)
 }
 
 std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction) {
-  // A single scan; four interleaved maxima measured slower here (1.16 vs 0.93 us per 32+32-point
-  // GJK query), the compiler already overlaps the dot products of consecutive points.
-  std::size_t best = 0;
-  double best_dot = points[0].dot(direction);
-  for (std::size_t i = 1; i < points.size(); ++i) {
-    const double dot = points[i].dot(direction);
-    if (dot > best_dot) {
-      best_dot = dot;
-      best = i;
-    }
+  // Two running maxima, one per lane of a lanes::Pair: lane 0 scans the even indices, lane 1 the
+  // odd ones, each in ascending order and keeping its first maximum; the lanes are merged by value
+  // and then by the lower index, so the result is exactly the single scan's. An odd last point
+  // fills both lanes. (Scalar interleaved maxima measured slower than one scan; the vector lanes
+  // halve the instructions per point.)
+  using lanes::Pair;
+  const std::size_t n = points.size();
+  const double* xyz = points.data()->data();
+  const double dx = direction.x(), dy = direction.y(), dz = direction.z();
+  Pair best = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  Pair best_index = {0.0, 0.0};  // indices as doubles (exact below 2^53): one select for both
+  Pair index = {0.0, 1.0};
+  const auto scan = [&](std::size_t l0, std::size_t l1) {
+    const Pair dot = lanes::gather(xyz, l0, l1, 0) * dx + lanes::gather(xyz, l0, l1, 1) * dy +
+                     lanes::gather(xyz, l0, l1, 2) * dz;
+    best_index = dot > best ? index : best_index;
+    best = lanes::max(dot, best);
+  };
+  std::size_t l = 0;
+  for (; l + 1 < n; l += 2) {
+    scan(l, l + 1);
+    index += 2.0;
   }
-  return best;
+  if (l < n) {
+    index[1] = index[0];
+    scan(l, l);
+  }
+  const bool odd_wins = best[1] > best[0] || (best[1] == best[0] && best_index[1] < best_index[0]);
+  return static_cast<std::size_t>(odd_wins ? best_index[1] : best_index[0]);
 }
 
 Vec3 supportPoint(const SschView& ssch, const Vec3& direction) {

@@ -14,8 +14,11 @@
 // O (A + (1 / cos(pi / (N+2))) R(2 pi k / (N+2)) (I - A)) p + t.
 //
 // FLOPs: 70 per rotation matrix and 45 per 3x3 product while preparing a joint (once per cycle);
-// per input point 14 (rho) and per output point 18 (one affine map).
+// per input point 17 (rho) and per output point 18 (one affine map), plus 9 when the point's move
+// since the last cycle is measured (eq. 30, fused into the sweep by the real-time checker).
 #include "ssch/sweep.hpp"
+
+#include "lanes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,12 +32,15 @@ using Matrix3 = Eigen::Matrix3d;
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr std::uint64_t kFlopsRotationMatrix = 70;
 constexpr std::uint64_t kFlopsMatrixProduct = 45;
-constexpr std::uint64_t kFlopsRho = 14;
+constexpr std::uint64_t kFlopsRho = 17;  // dot 5, radial part 6, squared norm 5, max 1
 constexpr std::uint64_t kFlopsAffinePoint = 18;
+constexpr std::uint64_t kFlopsMovePoint = 9;  // eq. 30: difference 3, squared norm 5, max 1
 
 Matrix3 rotation(const Vec3& axis, double angle) {
   return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
 }
+
+using lanes::Pair;
 
 void setMap(JointSweep& s, int k, const Pose& origin, const Matrix3& linear, const Vec3& shift) {
   s.linear[k] = origin.linear() * linear;
@@ -146,23 +152,67 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
 }
 
 SweepOutput applySweep(const JointSweep& s, std::span<const Vec3> points, double radius,
-                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops) {
+                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
+                       double* max_move) {
+  // Two input points at a time, one per lane of a Pair, on the raw coordinates (Vec3 is three
+  // packed doubles), one map at a time so its entries stay in registers. Eigen's fixed-size 3x3
+  // product on unaligned vectors cost about three times as many instructions, and this loop is
+  // most of a real-time cycle's fixed part. An odd last point fills both lanes (it is computed
+  // and stored twice, identically), so every point takes the same path and is rounded the same.
   const std::size_t n = points.size();
-  const int m = s.count;
-  double max_rho2 = 0.0;
-  for (std::size_t l = 0; l < n; ++l) {
-    const Vec3& p = points[l];
+  const std::size_t m = static_cast<std::size_t>(s.count);
+  const std::size_t pairs = (n + 1) / 2;
+  const double* __restrict in = points.data()->data();  // (in and out never overlap)
+  double* __restrict dst = out.data()->data();
+  const auto second = [n](std::size_t i) { return std::min(2 * i + 1, n - 1); };
+  const auto load = [in](std::size_t l0, std::size_t l1, int c) {
+    return lanes::gather(in, l0, l1, c);
+  };
+  Pair max_rho2 = {0.0, 0.0};
+  const double ax = s.axis.x(), ay = s.axis.y(), az = s.axis.z();
+  for (std::size_t i = 0; i < pairs; ++i) {
+    const Pair x = load(2 * i, second(i), 0), y = load(2 * i, second(i), 1),
+               z = load(2 * i, second(i), 2);
     // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel for points near the axis.
-    max_rho2 = std::max(max_rho2, (p - p.dot(s.axis) * s.axis).squaredNorm());
-    for (int k = 0; k < m; ++k) out[l * m + k] = s.linear[k] * p + s.translation[k];
+    const Pair along = x * ax + y * ay + z * az;
+    const Pair ux = x - along * ax, uy = y - along * ay, uz = z - along * az;
+    const Pair r2 = ux * ux + uy * uy + uz * uz;
+    max_rho2 = lanes::max(r2, max_rho2);
   }
-  flops += n * (kFlopsRho + m * kFlopsAffinePoint);
-  const double rho = std::sqrt(max_rho2);
+  Pair max_move2 = {0.0, 0.0};
+  for (std::size_t k = 0; k < m; ++k) {
+    // The map's entries in locals: stores to `dst` could otherwise alias them for the compiler.
+    const Matrix3& a = s.linear[k];
+    const double a00 = a(0, 0), a01 = a(0, 1), a02 = a(0, 2), a10 = a(1, 0), a11 = a(1, 1),
+                 a12 = a(1, 2), a20 = a(2, 0), a21 = a(2, 1), a22 = a(2, 2);
+    const double tx = s.translation[k].x(), ty = s.translation[k].y(), tz = s.translation[k].z();
+    for (std::size_t i = 0; i < pairs; ++i) {
+      const std::size_t l0 = 2 * i, l1 = second(i);
+      const Pair x = load(l0, l1, 0), y = load(l0, l1, 1), z = load(l0, l1, 2);
+      const Pair ox = a00 * x + a01 * y + a02 * z + tx;
+      const Pair oy = a10 * x + a11 * y + a12 * z + ty;
+      const Pair oz = a20 * x + a21 * y + a22 * z + tz;
+      double* o0 = dst + 3 * (l0 * m + k);
+      double* o1 = dst + 3 * (l1 * m + k);
+      if (max_move) {  // eq. 30: the points' moves since the last cycle (out still holds them)
+        const Pair dx = ox - Pair{o0[0], o1[0]}, dy = oy - Pair{o0[1], o1[1]},
+                   dz = oz - Pair{o0[2], o1[2]};
+        const Pair d2 = dx * dx + dy * dy + dz * dz;
+        max_move2 = lanes::max(d2, max_move2);
+      }
+      o0[0] = ox[0], o0[1] = oy[0], o0[2] = oz[0];
+      o1[0] = ox[1], o1[1] = oy[1], o1[2] = oz[1];
+    }
+  }
+  flops += n * (kFlopsRho + m * (kFlopsAffinePoint + (max_move ? kFlopsMovePoint : 0)));
+  if (max_move) *max_move = std::sqrt(std::max(max_move2[0], max_move2[1]));
+  const double rho = std::sqrt(std::max(max_rho2[0], max_rho2[1]));
   const double radius_out = radius + s.radius_per_rho * rho + s.radius_offset;
   SweepOutput result;
   // Rounding allowance: the maps' entries carry a few eps from the rotations and products, the
-  // transforms and rho a few eps |p| more; 32 eps per magnitude covers them, so the output
-  // contains the exact swept volume of the double inputs (see sweep.hpp).
+  // transforms (three products and three sums per coordinate, in any order: at most 3 eps
+  // (|M| |p| + |t|) each) and rho a few eps |p| more; 32 eps per magnitude covers them, so the
+  // output contains the exact swept volume of the double inputs (see sweep.hpp).
   result.radius =
       radius_out + 32.0 * kEpsilon * (norm_bound + s.translation_norm + radius + radius_out);
   // |M p + t| <= |M|_F |p| + |t|; the factor covers the rounding of the bound itself.

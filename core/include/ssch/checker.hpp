@@ -48,7 +48,7 @@ struct SweptVolume {
   std::uint32_t count = 0;
   double radius = 0.0;
   double norm_bound = 0.0;  ///< upper bound on the points' norms (GJK's rounding allowance)
-  double change = 0.0;      ///< Delta of eq. 30 against the previous cycle
+  double change = 0.0;      ///< Delta of eq. 30 against the previous cycle (used volumes only)
   bool used = false;        ///< some pair is checked with this volume
 };
 
@@ -106,8 +106,9 @@ class Checker {
   std::span<const Interval> frameIntervals() const { return frame_intervals_; }
 
  private:
-  void sweepAll(std::span<const double> q, std::span<const double> qd, std::uint64_t& flops);
-  void updateChanges(std::uint64_t& flops);
+  // Sweeps every body's chain; with `measure`, also eq. 30 for every used volume.
+  void sweepAll(std::span<const double> q, std::span<const double> qd, bool measure,
+                std::uint64_t& flops);
   void runPlain(CycleResult& result);
   void runRealtime(CycleResult& result);
   // One GJK step on a pair within the remaining budget; false when the budget does not allow it.
@@ -121,9 +122,7 @@ class Checker {
   // For every body, the chain of swept volumes from its own frame downward (index into volumes_).
   std::vector<std::vector<int>> body_volumes_;
   std::vector<SweptVolume> volumes_;
-  std::vector<Vec3> points_;           // this cycle's swept points
-  std::vector<Vec3> previous_points_;  // last cycle's, for eq. 30
-  std::vector<double> previous_radius_;
+  std::vector<Vec3> points_;  // this cycle's swept points (last cycle's until sweepAll)
   bool has_previous_ = false;
 
   std::vector<Pose> origin_;               // per frame

@@ -66,7 +66,11 @@ struct SweepOutput {
 
 /// Applies the sweep to (points, radius), whose largest point norm is at most `norm_bound`.
 /// `out` must hold sweep.count * points.size() points; output k of point l is out[l * count + k].
+/// If `max_move` is given, `out` must hold the previous cycle's output of the same sweep, and
+/// *max_move receives max_l |p_l - p_l'| over the overwritten points (eq. 30, without the radius
+/// term), rounded to nearest: the caller adds the allowance for its rounding (relative, a few eps).
 SweepOutput applySweep(const JointSweep& sweep, std::span<const Vec3> points, double radius,
-                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops);
+                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
+                       double* max_move = nullptr);
 
 }  // namespace ssch
