@@ -26,6 +26,17 @@ ssch_add_test(intervals_test)
 ssch_add_test(sweep_test)
 ssch_add_test(checker_containment_test)
 ssch_add_test(checker_test)
+ssch_add_test(sweep_rounding_exact_test CGAL::CGAL mpfr)
+# The same exact test against core's sweep, GJK and checker compiled without the rounding budget
+# (their objects come first, so the archive's budgeted ones are not linked): it must find
+# violations, which shows the exact oracles have teeth (rounding.hpp).
+add_executable(sweep_rounding_unbudgeted_test sweep_rounding_exact_test.cpp
+               ${PROJECT_SOURCE_DIR}/core/src/sweep.cpp ${PROJECT_SOURCE_DIR}/core/src/gjk.cpp
+               ${PROJECT_SOURCE_DIR}/core/src/checker.cpp)
+target_compile_definitions(sweep_rounding_unbudgeted_test PRIVATE SSCH_ROUNDING_BUDGET=0)
+target_link_libraries(sweep_rounding_unbudgeted_test PRIVATE ssch::core ssch_oracle GTest::gtest_main
+                                                             ssch_warnings CGAL::CGAL mpfr)
+gtest_discover_tests(sweep_rounding_unbudgeted_test DISCOVERY_TIMEOUT 60)
 ssch_add_test(fit_optimizer_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_loader_test ssch::fit)

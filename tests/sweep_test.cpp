@@ -103,13 +103,16 @@ Vec3 polar(double rho, double angle, double h) {
 // Largest (r' - r - expected) / expected seen by expectRadius, for the report.
 double g_max_relative_excess = 0.0;
 
+// The rounding budget (rounding.hpp) adds at most about 1500 u (|p| + |t|) per step.
+constexpr double kBudget = 4e-13;
+
 // Radius excess over the closed form: 0 <= r' - (r + expected) <= allowance.
 void expectRadius(double actual, double r, double expected, double scale) {
   if (expected > 0) {
     g_max_relative_excess = std::max(g_max_relative_excess, (actual - r - expected) / expected);
   }
   EXPECT_GE(actual - r, expected) << "radius below the closed form";
-  EXPECT_LE(actual - r - expected, 1e-12 * expected + 1e-13 * scale) << "radius excess too large";
+  EXPECT_LE(actual - r - expected, 1e-12 * expected + kBudget * scale) << "radius excess too large";
 }
 
 void expectNear(const Vec3& actual, const Vec3& expected, double tol) {
@@ -187,7 +190,7 @@ TEST(Sweep, Circ2MapsAPointOnTheAxisToItself) {
     for (const Vec3& q : o.points) expectNear(q, p, 8 * kEps * (std::abs(h) + 1e-300));
     // Radius unchanged up to the rounding allowance (rho = 0 up to rounding).
     EXPECT_GE(o.radius, r);
-    EXPECT_LE(o.radius - r, 1e-13 * (std::abs(h) + r));
+    EXPECT_LE(o.radius - r, kBudget * (std::abs(h) + r));
     // The paper's formula would need the displacement f |h| to be covered; the output does not
     // allow for it, which shows the radial part is what is used.
     if (std::abs(h) > 0.5 && f > 1e-3) {
@@ -220,7 +223,7 @@ TEST(Sweep, CircSIsATangentPolygonAroundTheArc) {
                    tol);
       }
       EXPECT_GE(o.radius, r);
-      EXPECT_LE(o.radius - r, 1e-13 * scale);
+      EXPECT_LE(o.radius - r, kBudget * scale);
       // The polygon p0, h_0, ..., h_{N-1}, p1 has every edge tangent to the circle: each edge's
       // line is at distance rho from the axis, touching it at lo, lo + 2 da, ..., hi.
       std::vector<Vec3> chain = {o.points[0]};
@@ -320,7 +323,7 @@ TEST(Sweep, FixedOriginTransformsLikeOriginPose) {
       expectNear(out[i], core * points[i], 4 * kEps * (points[i].norm() + origin.xyz.norm()));
     }
     EXPECT_GE(r_out, r);
-    EXPECT_LE(r_out - r, 1e-13);
+    EXPECT_LE(r_out - r, kBudget * (norm + origin.xyz.norm()));
   }
   // A joint sweep of width 0 folds in its origin the same way.
   Origin origin;

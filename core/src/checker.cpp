@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "ssch/rounding.hpp"
+
 namespace ssch {
 namespace {
 
@@ -167,11 +169,8 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
           in.radius, in.norm_bound, std::span<Vec3>(points_.data() + out.offset, out.count), flops,
           change ? &max_move : nullptr);
       if (change) {
-        // eq. 30. max_move carries a relative rounding error of a few eps (differences, squared
-        // norm, square root; each rounds relative to its own result), the radius difference and
-        // the sum one eps each of their operands: 8 eps (max_move + r + r') covers them all.
-        const double delta = max_move + (swept.radius - out.radius);
-        out.change = std::max(delta, 0.0) + 8.0 * kEpsilon * (max_move + swept.radius + out.radius);
+        // eq. 30 with its rounding allowance (rounding.hpp).
+        out.change = rounding::sweepChange(max_move, swept.radius, out.radius);
         flops += kFlopsChange;
       }
       out.radius = swept.radius;
@@ -224,9 +223,8 @@ void Checker::runRealtime(CycleResult& result) {
     for (std::size_t p = 0; p < pairs_.size(); ++p) {  // eq. 31
       const double shrink =
           volumes_[pairs_[p].volume_a].change + volumes_[pairs_[p].volume_b].change;
-      // Both the sum and the difference round by at most eps/2 of their results, which are
-      // below D + shrink: 2 eps (D + shrink) keeps the bound below the exact eq. 31 value.
-      bounds_[p] = std::max(bounds_[p] - shrink - 2.0 * kEpsilon * (bounds_[p] + shrink), 0.0);
+      // eq. 31 with its rounding allowance (rounding.hpp).
+      bounds_[p] = rounding::shrinkBound(bounds_[p], shrink);
     }
     result.sweep_flops += kFlopsBoundUpdate * pairs_.size();
   }

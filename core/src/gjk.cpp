@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ssch/rounding.hpp"
+
 namespace ssch {
 namespace {
 
@@ -214,15 +216,6 @@ double maxNorm(std::span<const Vec3> points) {
   return std::sqrt(max2);
 }
 
-// Rounding allowance. The support point chosen in floating point can miss the true minimiser of
-// x . v by the rounding of two dot products (<= 2 * 3 eps |p| |v| on each set), and forming w and
-// w . v / |v| adds a few eps (|a| + |b|) more; 16 eps (Ra + Rb), with R the largest point norm of a
-// set, covers all of it. Subtracting it from the lower bound (and adding it to the upper bound)
-// makes both bounds hold for the exact geometry of the double inputs.
-double roundingAllowance(double norm_a, double norm_b) {
-  return 16.0 * kEpsilon * (norm_a + norm_b);
-}
-
 // Replaces the state's simplex by the closest sub-simplex of `w` and updates v and the upper bound.
 void adoptClosest(GjkState& s, const std::uint32_t* ia, const std::uint32_t* ib, const Closest& c) {
   for (int k = 0; k < c.count; ++k) {
@@ -302,7 +295,9 @@ void gjkBegin(GjkState& s, const SschView& a, const SschView& b, double norm_bou
     norm_bound_b = maxNorm(b.points);
     s.flops += kFlopsPerAllowancePoint * b.points.size();
   }
-  s.allowance = roundingAllowance(norm_bound_a, norm_bound_b);
+  // Rounding allowance (rounding.hpp, derived there): subtracted from the support-plane bound (and
+  // added to the upper bound), it makes both hold for the exact geometry of the double inputs.
+  s.allowance = rounding::gjkAllowance(norm_bound_a, norm_bound_b);
   s.iterations = 0;
   s.converged = false;
   s.hull_lower = 0.0;
@@ -383,8 +378,7 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
 }
 
 double gjkLowerBound(const GjkState& s, double radii) {
-  // Subtracting the radii rounds too; one more allowance of eps (radii + bound) covers it.
-  return std::max(s.hull_lower - radii - 2.0 * kEpsilon * (radii + s.hull_lower), 0.0);
+  return rounding::lowerBoundMinusRadii(s.hull_lower, radii);  // eq. 15-16, rounding.hpp
 }
 
 std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb) {

@@ -22,14 +22,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 namespace ssch {
 namespace {
 
 using Matrix3 = Eigen::Matrix3d;
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr std::uint64_t kFlopsRotationMatrix = 70;
 constexpr std::uint64_t kFlopsMatrixProduct = 45;
 constexpr std::uint64_t kFlopsRho = 17;  // dot 5, radial part 6, squared norm 5, max 1
@@ -46,7 +44,14 @@ void setMap(JointSweep& s, int k, const Pose& origin, const Matrix3& linear, con
   s.linear[k] = origin.linear() * linear;
   s.translation[k] = origin.linear() * shift + origin.translation();
   s.translation_norm = std::max(s.translation_norm, s.translation[k].norm());
-  s.linear_norm = std::max(s.linear_norm, s.linear[k].norm());
+}
+
+rounding::SweepFormula revoluteFormula(SweepOperator::Kind kind, bool full_circle) {
+  using Formula = rounding::SweepFormula;
+  if (kind == SweepOperator::Kind::kCircS)
+    return full_circle ? Formula::kCircSFull : Formula::kCircS;
+  if (full_circle) return Formula::kCircleCentre;
+  return kind == SweepOperator::Kind::kCirc2 ? Formula::kCirc2 : Formula::kCirc1;
 }
 
 }  // namespace
@@ -68,6 +73,8 @@ int sweepMultiplier(const SweepOperator& op) {
 JointSweep prepareFixed(const Pose& origin) {
   JointSweep s;
   setMap(s, 0, origin, Matrix3::Identity(), Vec3::Zero());
+  s.budget = rounding::sweepBudget(rounding::SweepFormula::kFixed, 0.0, 0.0, s.translation_norm);
+  s.linear_norm = rounding::mapGainBound(1.0);
   return s;
 }
 
@@ -90,12 +97,16 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
       setMap(s, 0, origin, identity, lo * s.axis);
       setMap(s, 1, origin, identity, hi * s.axis);
     }
+    s.budget =
+        rounding::sweepBudget(rounding::SweepFormula::kPrismatic, lo, hi, s.translation_norm);
+    s.linear_norm = rounding::mapGainBound(1.0);
     return s;
   }
   const Matrix3 axial = s.axis * s.axis.transpose();
   const Matrix3 radial = identity - axial;
   const double width = hi - lo;
   const double phi = 0.5 * width;
+  double gain = 1.0;  // operator norm of the maps in exact arithmetic: rotations and A have 1
   switch (joint.sweep.kind) {
     case Kind::kCirc1:
     case Kind::kCirc2: {
@@ -118,6 +129,7 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
         setMap(s, 0, origin, r_lo + shift, zero);
         setMap(s, 1, origin, r_hi + shift, zero);
         s.radius_per_rho = f;
+        gain = 1.0 + f;
       }
       break;
     }
@@ -128,6 +140,7 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
       if (s.full_circle) {
         const int corners = segments + 2;
         const double scale = 1.0 / std::cos(std::numbers::pi / corners);
+        gain = scale;  // A + scale R (I - A): 1 on the axis, scale across it
         for (int k = 0; k < corners; ++k) {
           setMap(s, k, origin,
                  axial + scale * rotation(s.axis, 2.0 * std::numbers::pi * k / corners) * radial,
@@ -137,6 +150,7 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
         setMap(s, 0, origin, rotation(s.axis, lo), zero);
         setMap(s, 1, origin, rotation(s.axis, hi), zero);
         const double scale = 1.0 / std::cos(step);
+        gain = scale;
         for (int k = 0; k < segments; ++k) {
           setMap(s, 2 + k, origin,
                  axial + scale * rotation(s.axis, lo + (2 * k + 1) * step) * radial, zero);
@@ -148,6 +162,9 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
     default:
       break;
   }
+  s.budget = rounding::sweepBudget(revoluteFormula(joint.sweep.kind, s.full_circle), lo, hi,
+                                   s.translation_norm);
+  s.linear_norm = rounding::mapGainBound(gain);
   return s;
 }
 
@@ -209,14 +226,10 @@ SweepOutput applySweep(const JointSweep& s, std::span<const Vec3> points, double
   const double rho = std::sqrt(std::max(max_rho2[0], max_rho2[1]));
   const double radius_out = radius + s.radius_per_rho * rho + s.radius_offset;
   SweepOutput result;
-  // Rounding allowance: the maps' entries carry a few eps from the rotations and products, the
-  // transforms (three products and three sums per coordinate, in any order: at most 3 eps
-  // (|M| |p| + |t|) each) and rho a few eps |p| more; 32 eps per magnitude covers them, so the
-  // output contains the exact swept volume of the double inputs (see sweep.hpp).
-  result.radius =
-      radius_out + 32.0 * kEpsilon * (norm_bound + s.translation_norm + radius + radius_out);
-  // |M p + t| <= |M|_F |p| + |t|; the factor covers the rounding of the bound itself.
-  result.norm_bound = (1.0 + 8.0 * kEpsilon) * (s.linear_norm * norm_bound + s.translation_norm);
+  // The rounding budget (rounding.hpp): the output contains the exact swept volume of the double
+  // inputs, and norm_bound is a true bound on the output points' norms for the next step.
+  result.radius = rounding::sweepRadius(radius_out, s.budget, norm_bound, rho);
+  result.norm_bound = rounding::sweepNormBound(s.linear_norm, norm_bound, s.translation_norm);
   return result;
 }
 

@@ -45,6 +45,7 @@
 // all the families of gjk_exact_test (equal exact squared distances, no fallback needed) and
 // against Polytope_distance_d on those of its cases that terminate.
 #include "oracle/exact_distance.hpp"
+#include "oracle/exact_points.hpp"
 
 #include <CGAL/Gmpzf.h>
 #include <CGAL/QP_functions.h>
@@ -62,11 +63,6 @@
 namespace ssch::oracle {
 
 using ET = CGAL::Gmpzf;
-
-struct ExactSquaredDistance {
-  ET num;  ///< d^2 = num / den, den > 0
-  ET den;
-};
 
 namespace {
 
@@ -528,6 +524,24 @@ HullDistance exactDistance(const Points& a, const Points& b) {
 }
 
 }  // namespace
+
+ExactSquaredDistance exactSquaredHullDistance(const std::vector<ExactPoint>& a,
+                                              const std::vector<ExactPoint>& b) {
+  if (a.empty() || b.empty()) throw std::invalid_argument("ssch::oracle: empty point set");
+  // The double phase only proposes the starting simplex; Gmpzf's to_double is enough for that.
+  const auto rounded = [](const std::vector<ExactPoint>& points) {
+    Points out;
+    for (const ExactPoint& p : points) {
+      out.emplace_back(CGAL::to_double(p[0]), CGAL::to_double(p[1]), CGAL::to_double(p[2]));
+    }
+    return out;
+  };
+  ExactResult r;
+  if (!exactGjk(approximateSimplex(rounded(a), rounded(b)), a, b, r)) {
+    throw std::logic_error("ssch::oracle: exact GJK did not certify");
+  }
+  return {r.num, r.den};
+}
 
 double exactHullDistance(const Points& a, const Points& b) {
   return exactDistance(a, b).nearest;

@@ -8,7 +8,7 @@
 // Every iteration yields a lower bound from the support plane: with v the current closest point of
 // the simplex and w the support point of A - B in direction -v, every x in conv(A - B) satisfies
 // x . v >= w . v, so d(conv A, conv B) >= w . v / |v|. Subtracting both radii gives eq. 15-16.
-// Bounds carry a rounding allowance (see `roundingAllowance` in gjk.cpp) so they hold for the
+// Bounds carry a rounding allowance (`gjkAllowance` in rounding.hpp) so they hold for the
 // exact geometry of the double inputs, not only for the floating-point evaluation.
 #pragma once
 
@@ -40,7 +40,7 @@ struct GjkState {
   /// iterations since `gjkBegin` (paper footnote 4), so it never decreases within one geometry.
   double hull_lower = 0.0;
   double hull_upper = std::numeric_limits<double>::infinity();
-  double allowance = 0.0;   ///< rounding allowance of this geometry, see gjk.cpp
+  double allowance = 0.0;   ///< rounding allowance of this geometry (rounding.hpp)
   int iterations = 0;       ///< iterations since `gjkBegin`
   bool converged = false;   ///< no further iteration can improve the bounds
   std::uint64_t flops = 0;  ///< FLOPs counted since `gjkBegin` (costs documented in gjk.cpp)

@@ -15,9 +15,9 @@
 // rho for circ1 and circ2, a circumscribed regular (N+2)-gon for circS:N. The number of output
 // points never depends on the interval, so eq. 30 can pair points from cycle to cycle.
 //
-// Rounding: each step adds 32 eps (max |p| + max |t| + r + r') to the radius, a bound on the
-// rounding of the rotation matrices, the point transforms and the radius formula, so the output
-// contains the exact swept volume of the double inputs.
+// Rounding: each step adds the budget of rounding.hpp (a bound on the rounding of the rotation
+// matrices, the angles, the point transforms and the radius formula, derived per operator), so
+// the output contains the exact swept volume of the double inputs.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +26,7 @@
 #include "ssch/intervals.hpp"
 #include "ssch/kinematics.hpp"
 #include "ssch/model.hpp"
+#include "ssch/rounding.hpp"
 
 namespace ssch {
 
@@ -38,7 +39,7 @@ inline constexpr int kMaxCircSegments = 8;
 /// One joint's sweep for one cycle, with the frame's fixed origin folded in. Every operator maps
 /// each input point p to `count` output points that are affine in p (the axial part (p . a) a is
 /// linear in p), so the per-point work is `count` 3x3 transforms; the output radius is
-///   r' = r + radius_per_rho * max rho + radius_offset   (+ the rounding allowance).
+///   r' = r + radius_per_rho * max rho + radius_offset   (+ the rounding budget).
 struct JointSweep {
   int count = 1;  ///< sweepMultiplier of the operator
   Eigen::Matrix3d linear[kMaxCircSegments + 2];
@@ -46,9 +47,10 @@ struct JointSweep {
   Vec3 axis = Vec3::UnitZ();      ///< unit axis in the joint's frame, for rho
   double radius_per_rho = 0.0;    ///< circ1: sin phi (eq. 24); circ2: (1 - cos phi) / 2 (eq. 25)
   double radius_offset = 0.0;     ///< trans1: |d1 - d0| / 2 (eq. 27)
-  double translation_norm = 0.0;  ///< largest |translation|, for the rounding allowance
-  double linear_norm = 0.0;       ///< largest Frobenius norm of the maps (bounds their gain)
+  double translation_norm = 0.0;  ///< largest |translation|, for the rounding budget
+  double linear_norm = 0.0;       ///< bound on the maps' operator norm (rounding::mapGainBound)
   bool full_circle = false;       ///< the interval is too wide for the operator's own formula
+  rounding::SweepBudget budget;   ///< the rounding budget of this step (rounding.hpp)
 };
 
 /// Prepares a moving joint's sweep over `interval`, followed by the fixed transform `origin`.
