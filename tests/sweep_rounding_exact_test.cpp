@@ -66,9 +66,15 @@ using oracle::ExactPoint;
 using Kind = SweepOperator::Kind;
 constexpr double kPi = std::numbers::pi;
 constexpr double kU = 0x1p-53;
-// The unbudgeted build runs fewer (its violations need the slower exact path); both can be
-// changed with SSCH_ROUNDING_SWEEPS for a full run.
-constexpr int kDefaultSweeps = SSCH_ROUNDING_BUDGET ? 10000 : 1500;
+// The unbudgeted build runs fewer (its violations need the slower exact path), and the
+// sanitizer build (CI's second pass, where Gmpzf's inline code is instrumented) a fifth of each;
+// SSCH_ROUNDING_SWEEPS sets the count for a full run.
+#ifdef __SANITIZE_ADDRESS__
+constexpr int kSanitizerShare = 5;
+#else
+constexpr int kSanitizerShare = 1;
+#endif
+constexpr int kDefaultSweeps = (SSCH_ROUNDING_BUDGET ? 10000 : 1500) / kSanitizerShare;
 constexpr int kConfigurations = 3;      // per cycle
 constexpr double kOriginDelta = 1e-30;  // per origin, times |X|
 constexpr mpfr_prec_t kBits = 256;
