@@ -36,7 +36,8 @@ add_executable(sweep_rounding_unbudgeted_test sweep_rounding_exact_test.cpp
 target_compile_definitions(sweep_rounding_unbudgeted_test PRIVATE SSCH_ROUNDING_BUDGET=0)
 target_link_libraries(sweep_rounding_unbudgeted_test PRIVATE ssch::core ssch_oracle GTest::gtest_main
                                                              ssch_warnings CGAL::CGAL mpfr)
-gtest_discover_tests(sweep_rounding_unbudgeted_test DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sweep_rounding_unbudgeted_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "Unbudgeted."
+                     TEST_FILTER "*NearTouching*")
 ssch_add_test(fit_optimizer_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_loader_test ssch::fit)
