@@ -22,6 +22,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)  # Debian's urdfdom 3 ships CMake config files
 
 # Warnings are errors on the project's own code only; dependencies come in as system headers.
 add_library(ssch_warnings INTERFACE)

@@ -6,9 +6,8 @@ find_path(LPSOLVE_INCLUDE_DIR lpsolve/lp_lib.h REQUIRED)
 find_library(LPSOLVE_LIBRARY NAMES lpsolve55_pic lpsolve55 REQUIRED)
 find_library(COLAMD_LIBRARY NAMES colamd REQUIRED)
 find_package(Threads REQUIRED)
-# urdfdom 3 (Debian) ships CMake config files; its model target brings console_bridge and
-# TinyXML, which urdf_loader.cpp uses too (urdfdom's log, the file order of links and joints).
-find_package(urdfdom REQUIRED)
+# urdfdom (found at the top level): its model target brings console_bridge and TinyXML, which
+# urdf_loader.cpp uses too (urdfdom's log, the file order of links and joints).
 add_library(ssch_lpsolve INTERFACE)
 target_include_directories(ssch_lpsolve SYSTEM INTERFACE ${LPSOLVE_INCLUDE_DIR})
 target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})

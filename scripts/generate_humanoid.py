@@ -2,7 +2,7 @@
 """Generate data/humanoid/: the project's own Justin-like upper-body humanoid.
 
 Run as `/usr/bin/python3 scripts/generate_humanoid.py` from anywhere; it writes
-<repo>/data/humanoid/{humanoid.urdf, model.json, meshes/*} and prints a summary. Python 3
+<repo>/data/humanoid/{humanoid.urdf, meshes/*} and prints a summary. Python 3
 standard library only, fully deterministic: every run writes byte-identical files.
 
 The robot
@@ -59,10 +59,12 @@ inner point + f * normalize(w) (L2 for rounded, L1 for chamfered), so every vert
 on the analytic surface (up to the file's number precision: float32 in STL, 7 decimals in OBJ).
 Meshes are in their link's own frame, the collision and visual origins are the identity.
 
-SSCH bodies (model.json)
-------------------------
-Each body is derived analytically from its primitives, then 2e-6 m is added to the radius to
-cover the rounding of mesh coordinates:
+SSCH bodies (the generator's own checks)
+----------------------------------------
+data/humanoid/model.json is fitted from the URDF by ssch-fit (README, "The sample robot"). The
+generator derives analytic SSCHs of its primitives only to check its demo configurations (no
+pair collides at HANDS_APART). Each is derived from the primitives, then 2e-6 m is added to the
+radius to cover the rounding of mesh coordinates:
   rounded cylinder -> the segment between the fillet-circle centres, radius R (exact for f = R);
       valid because cylinder(R - f) lies within R - f of the axis segment.
   rounded box      -> the 8 inner corners (H - f), radius f (exact).
@@ -73,15 +75,11 @@ cover the rounding of mesh coordinates:
       the circ2 sweeps multiply.
   several pieces   -> union of the points, radius the largest (paper eq. 20).
 Links on fixed joints (lShoulder, rShoulder, backpack, lHand, rHand) are merged into the parent
-frame: the body uses the parent's frame, its points are transformed into it, and
-fit.mesh_origin {"xyz", "rpy"} records the pose of the mesh (link) frame in the body's frame
-(p_frame = Rz(y) Ry(p) Rx(r) p_mesh + xyz); it is the identity for all other bodies.
-ignore_pairs lists every pair of bodies in the same or in parent/child frames ("adjacent links")
-and every other pair whose SSCHs overlap at the zero configuration (GJK with a certified lower
-bound: a pair is only left out when the lower bound proves a positive distance).
+frame: the body uses the parent's frame and its points are transformed into it. The checks
+leave out every pair of bodies in the same or in parent/child frames and every other pair whose
+SSCHs overlap at the zero configuration (GJK with a certified lower bound), as ssch-fit does.
 """
 
-import json
 import math
 import os
 import struct
@@ -847,25 +845,7 @@ def check_hand_configurations(frames, link_frame, mesh_cache, bodies, checked_pa
 
 
 # --------------------------------------------------------------------------------------------
-# JSON output: doubles with repr() (round trip), small arrays on one line
-
-
-def dump_json(obj, indent=0):
-    pad = "  " * indent
-    if isinstance(obj, dict):
-        flat = json.dumps(obj, separators=(", ", ": "))
-        if len(flat) + len(pad) <= 100:
-            return flat
-        items = ['%s  %s: %s' % (pad, json.dumps(k), dump_json(v, indent + 1))
-                 for k, v in obj.items()]
-        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
-    if isinstance(obj, list):
-        flat = json.dumps(obj, separators=(", ", ": "))
-        if len(flat) + len(pad) <= 100:
-            return flat
-        items = [pad + "  " + dump_json(v, indent + 1) for v in obj]
-        return "[\n" + ",\n".join(items) + "\n" + pad + "]"
-    return json.dumps(obj)
+# output
 
 
 def write_file(path, data):
@@ -958,9 +938,6 @@ def main():
         else:
             remaining.append((a, b))
 
-    model = {"format": "ssch-model", "version": 1, "name": "humanoid", "units": "m",
-             "frames": frames, "bodies": body_list, "ignore_pairs": ignore}
-    sizes["model.json"] = write_file(os.path.join(OUT, "model.json"), dump_json(model) + "\n")
 
     apart, apart_ssch, worst = check_hand_configurations(frames, link_frame, mesh_cache, bodies,
                                                          remaining)

@@ -43,10 +43,15 @@ ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_loader_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)
+ssch_add_test(fit_robots_test ssch::fit urdfdom::urdfdom_model)
 ssch_add_test(fit_cli_test ssch::fit)
 target_compile_definitions(fit_cli_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
                                                 SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 add_dependencies(fit_cli_test ssch-fit)
+ssch_add_test(fit_humanoid_test)
+target_compile_definitions(fit_humanoid_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
+                                                     SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(fit_humanoid_test ssch-fit)
 
 if(SSCH_BUILD_BENCH)
   add_subdirectory(bench)

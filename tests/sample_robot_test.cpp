@@ -1,12 +1,14 @@
-// Tests of the generated sample robot data/humanoid (scripts/generate_humanoid.py).
+// Tests of the sample robot data/humanoid: the URDF and meshes (scripts/generate_humanoid.py)
+// and the collision model fitted from them (ssch-fit, see README "The sample robot").
 //
 // Everything here is an oracle independent of ssch's geometry code: the URDF is read by a small
 // string scan, the meshes by assimp, and containment is decided with CGAL's exact QP solver.
 // Only ssch::readModel (the JSON reader) is used, to check that the model parses.
 //
-// Merged links: the generator writes every mesh in its own link's frame and records in
-// fit.mesh_origin {"xyz", "rpy"} the pose of that frame in the body's model frame
-// (p_frame = Rz(y) Ry(p) Rx(r) p_mesh + xyz); it is the identity except for links on fixed joints.
+// Merged links: the generator writes every mesh in its own link's frame (collision origins are
+// the identity), and ssch-fit records in fit.link_origin {"xyz", "rpy"} the pose of the link
+// frame in the body's model frame (p_frame = Rz(y) Ry(p) Rx(r) p_link + xyz); it is the identity
+// except for links on fixed joints.
 #include <CGAL/Gmpzf.h>
 #include <CGAL/Homogeneous.h>
 #include <CGAL/Polytope_distance_d.h>
@@ -355,7 +357,8 @@ TEST_F(SampleRobot, ModelParsesWithTheExpectedStructure) {
         EXPECT_EQ(f.joint->mimic->offset, 0.0);
       }
       // Sweep operators: circ2 on the first three joints of each limb (arms, neck), circ1 on the
-      // torso and on the distal arm joints (see the generator for the measurement behind it).
+      // torso (data/humanoid/fit-config.json, see README for the measurement behind it) and on
+      // the distal arm joints.
       const bool distal = (f.name.size() == 5 && f.name.compare(1, 3, "Arm") == 0 &&
                            f.name[4] >= '3' && f.name[4] <= '6') ||
                           f.name.compare(0, 5, "torso") == 0;
@@ -377,8 +380,7 @@ TEST_F(SampleRobot, ModelParsesWithTheExpectedStructure) {
   }
   std::set<std::pair<std::string, std::string>> ignored;
   for (const ssch::IgnorePair& p : m.ignore_pairs) {
-    EXPECT_TRUE(p.reason == "adjacent links" || p.reason == "overlap at zero configuration")
-        << p.reason;
+    EXPECT_TRUE(p.reason == "adjacent" || p.reason == "overlap at zero configuration") << p.reason;
     ignored.insert({p.body_a, p.body_b});
     ignored.insert({p.body_b, p.body_a});
   }
@@ -448,7 +450,7 @@ TEST_F(SampleRobot, JointsAndBodiesMatchTheUrdf) {
     EXPECT_EQ(b.fit.at("source").get<std::string>(), urdf.collision_mesh.at(b.name));
     const auto& [frame, pose] = frames.at(b.name);
     EXPECT_EQ(b.frame, frame);
-    const auto& mo = b.fit.at("mesh_origin");
+    const auto& mo = b.fit.at("link_origin");
     const Eigen::Isometry3d recorded =
         originPose(Eigen::Vector3d(mo.at("xyz")[0].get<double>(), mo.at("xyz")[1].get<double>(),
                                    mo.at("xyz")[2].get<double>()),
@@ -474,7 +476,7 @@ TEST_F(SampleRobot, EveryBodyContainsItsMeshExactly) {
     }
     const Mesh& mesh = cache.at(source);
     ASSERT_TRUE(mesh.ok) << mesh.error;
-    const auto& mo = b.fit.at("mesh_origin");
+    const auto& mo = b.fit.at("link_origin");
     const Eigen::Isometry3d pose =
         originPose(Eigen::Vector3d(mo.at("xyz")[0].get<double>(), mo.at("xyz")[1].get<double>(),
                                    mo.at("xyz")[2].get<double>()),

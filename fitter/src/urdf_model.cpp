@@ -131,17 +131,17 @@ class ElementVertices {
 }  // namespace
 
 Origin toOrigin(const Pose& pose) {
-  // R = Rz(yaw) Ry(pitch) Rx(roll) (kinematics.hpp); R(2,0) = -sin(pitch).
+  // R = Rz(yaw) Ry(pitch) Rx(roll) (kinematics.hpp). Reading roll and pitch straight off R
+  // divides by cos(pitch) and loses all precision near pitch = +-90 deg, so yaw is taken first
+  // and the rest from N = Rz(-yaw) R = Ry(pitch) Rx(roll), whose entries give pitch and roll
+  // without that factor. Near gimbal lock yaw is ill-determined, but any error in it is taken up
+  // by roll (Rz(d) Ry(+-90) = Ry(+-90) Rx(-+d)), so R is still reproduced to rounding.
   const Eigen::Matrix3d r = pose.linear();
   Origin origin;
   origin.xyz = pose.translation();
-  const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
-  const double pitch = std::atan2(-r(2, 0), cos_pitch);
-  if (cos_pitch > 1e-12) {
-    origin.rpy = Vec3(std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0)));
-  } else {  // gimbal lock: only yaw - roll (pitch = +90 deg) or yaw + roll is defined
-    origin.rpy = Vec3(0.0, pitch, std::atan2(-r(0, 1), r(1, 1)));
-  }
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const Eigen::Matrix3d n = Eigen::AngleAxisd(-yaw, Vec3::UnitZ()).toRotationMatrix() * r;
+  origin.rpy = Vec3(std::atan2(-n(1, 2), n(1, 1)), std::atan2(-n(2, 0), n(0, 0)), yaw);
   origin.rpy = origin.rpy.array() + 0.0;  // -0 -> +0: the model file shows no "-0.0"
   return origin;
 }

@@ -66,9 +66,9 @@ std::vector<TriangleSoup> loadBodyMeshes(const Model& model,
     auto it = files.find(source);
     if (it == files.end()) it = files.emplace(source, loadMesh(model_dir / source)).first;
     Origin origin;
-    if (body.fit.contains("mesh_origin")) {
-      origin.xyz = vectorAt(body.fit.at("mesh_origin"), "xyz");
-      origin.rpy = vectorAt(body.fit.at("mesh_origin"), "rpy");
+    if (body.fit.contains("link_origin")) {
+      origin.xyz = vectorAt(body.fit.at("link_origin"), "xyz");
+      origin.rpy = vectorAt(body.fit.at("link_origin"), "rpy");
     }
     const Pose pose = originPose(origin);
     TriangleSoup mesh = it->second;

@@ -24,7 +24,7 @@ struct TriangleSoup {
 TriangleSoup loadMesh(const std::filesystem::path& file);
 
 /// The mesh of every body of `model`, in the body's frame: the file is the body's
-/// fit.source (relative to `model_dir`) and fit.mesh_origin {"xyz", "rpy"} the pose of the mesh
+/// fit.source (relative to `model_dir`) and fit.link_origin {"xyz", "rpy"} the pose of the mesh
 /// frame in the body's frame (p_body = Rz Ry Rx p_mesh + xyz). Throws std::runtime_error for a
 /// body without fit.source.
 std::vector<TriangleSoup> loadBodyMeshes(const Model& model,

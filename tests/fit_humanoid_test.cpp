@@ -1,0 +1,77 @@
+// The committed sample model data/humanoid/model.json is exactly what ssch-fit makes from the
+// URDF and the committed config with the documented command (README, "The sample robot"): the
+// test runs that command and compares the two files byte for byte, except the fit times
+// ("seconds"), which are measurements, and the last bits of the statistics "hull_volume" and
+// "volume_ratio": the hull volume is summed over CGAL's hull faces, whose order follows heap
+// addresses, so it varies by a few ulps from run to run (within 1e-12 relative here). The fitted
+// shapes (points, radii), frames, joints and ignore pairs are compared exactly. Release: ~15 s on
+// 2 cores.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#ifndef SSCH_FIT_EXE
+#error "SSCH_FIT_EXE must name the ssch-fit executable"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path sourceDir() {
+  const char* root = std::getenv("SSCH_SOURCE_DIR");
+  return root ? fs::path(root) : fs::path(SSCH_SOURCE_DIR_FALLBACK);
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string withoutTimes(const std::string& model) {
+  static const std::regex varying("\"(seconds|hull_volume|volume_ratio)\": [0-9.eE+-]+");
+  return std::regex_replace(model, varying, "\"$1\": 0");
+}
+
+TEST(FitHumanoid, CommittedModelIsReproducedFromTheUrdfAndConfig) {
+  const fs::path data = sourceDir() / "data/humanoid";
+  const fs::path out =
+      fs::temp_directory_path() / ("ssch_fit_humanoid_test_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  const std::string command =
+      std::string("'") + SSCH_FIT_EXE + "' '" + (data / "humanoid.urdf").string() + "' --config '" +
+      (data / "fit-config.json").string() + "' --acceleration 20 --deceleration 20 --quiet -o '" +
+      (out / "model.json").string() + "'";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
+  const std::string fitted = slurp(out / "model.json");
+  fs::remove_all(out);
+  const std::string committed = slurp(data / "model.json");
+  ASSERT_FALSE(committed.empty());
+  EXPECT_NE(fitted.find("\"seconds\": "), std::string::npos);
+  EXPECT_TRUE(withoutTimes(fitted) == withoutTimes(committed))
+      << "data/humanoid/model.json is not what ssch-fit makes from the URDF: regenerate it with "
+         "the command in README, \"The sample robot\"";
+  const nlohmann::json a = nlohmann::json::parse(fitted);
+  const nlohmann::json b = nlohmann::json::parse(committed);
+  ASSERT_EQ(a.at("bodies").size(), b.at("bodies").size());
+  for (std::size_t i = 0; i < a.at("bodies").size(); ++i) {
+    for (const char* key : {"hull_volume", "volume_ratio"}) {
+      const double x = a["bodies"][i]["fit"][key].get<double>();
+      const double y = b["bodies"][i]["fit"][key].get<double>();
+      EXPECT_NEAR(x, y, 1e-12 * y) << i << " " << key;
+    }
+  }
+}
+
+}  // namespace
