@@ -468,7 +468,10 @@ TEST(FitMeshSplit, PerFileNodeAndMesh) {
 TEST(FitUrdfOrigin, RpyRoundTripsIncludingGimbalLock) {
   for (const Vec3& rpy :
        {Vec3(0.3, -0.2, 2.9), Vec3(-3.0, 1.2, -0.4), Vec3(0.4, std::numbers::pi / 2, 0.1),
-        Vec3(0, -std::numbers::pi / 2, 1)}) {
+        Vec3(0, -std::numbers::pi / 2, 1),
+        // near gimbal lock, where reading roll off R directly loses ~1e-7 (found on Baxter)
+        Vec3(0.7, std::numbers::pi / 2 - 1e-9, -2.0), Vec3(-1.1, 1e-7 - std::numbers::pi / 2, 0.3),
+        Vec3(2.0, std::numbers::pi / 2 - 1e-5, 0.5)}) {
     const Pose p = pose(Vec3(1, 2, 3), rpy);
     EXPECT_LT(poseError(originPose(toOrigin(p)), p), 1e-15) << rpy.transpose();
   }
