@@ -30,6 +30,7 @@
 #include "cli_support.hpp"
 #include "ssch/fit/fit_config.hpp"
 #include "ssch/fit/fitter.hpp"
+#include "ssch/fit/ignore_pairs.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "ssch/fit/mesh_split.hpp"
 #include "ssch/fit/urdf_loader.hpp"
@@ -148,7 +149,8 @@ fit::SplitMode splitMode(const Settings& settings, bool urdf) {
 Plan robotPlan(const Settings& settings, const fit::FitConfig& config) {
   fit::PackagePaths packages;
   for (const std::string& entry : settings.package_paths) {
-    packages[fit::parsePackagePath(entry).first] = fit::parsePackagePath(entry).second;
+    auto [name, dir] = fit::parsePackagePath(entry);
+    packages[name] = dir;
   }
   const std::string& file = settings.inputs.front();
   const fit::UrdfRobot robot = fit::loadUrdf(file, packages);
@@ -219,7 +221,9 @@ int run(const Settings& settings) {
       settings.config.empty() ? fit::FitConfig{} : fit::readFitConfig(settings.config);
   Plan plan = urdf ? robotPlan(settings, config) : meshPlan(settings, config);
   for (const fit::BodyInput& body : plan.bodies) {
-    const std::string context = urdf ? body.source + " (body '" + body.name + "')" : body.source;
+    const std::string context =
+        urdf ? settings.inputs.front() + ": body '" + body.name + "' (" + body.source + ")"
+             : body.source;
     plan.points.push_back(fit::prepareBody(body.vertices, context));
   }
   for (const std::string& warning : plan.warnings) {
@@ -266,7 +270,8 @@ int run(const Settings& settings) {
     std::printf("wrote %s (%zu bodies", settings.output.c_str(), bodies.size());
     if (plan.robot) {
       std::size_t adjacent = 0;
-      for (const IgnorePair& pair : model.ignore_pairs) adjacent += pair.reason == "adjacent";
+      for (const IgnorePair& pair : model.ignore_pairs)
+        adjacent += pair.reason == fit::kAdjacentReason;
       std::printf(" on %zu frames, %zu ignore pairs: %zu adjacent, %zu overlapping at zero",
                   model.frames.size(), model.ignore_pairs.size(), adjacent,
                   model.ignore_pairs.size() - adjacent);
