@@ -32,9 +32,10 @@
 // Near-touching configurations: each joint takes a value where the paper's operator touches the
 // arc or segment it bounds (circ1: the ends; circ2: the ends and the middle; circS: the tangent
 // points lo + 2 s da; full circles: the polygon's tangent points or any angle; trans: the ends),
-// or a random value; half the cycles have zero latency and velocity (nearly static intervals, so
-// the pair's bound is tight against the exact distance of two bodies placed 1e-9..1e-3 of their
-// scale apart).
+// or a random value. Every second cycle runs in real-time mode (the cycle before, then this one:
+// the bound comes through eq. 30-31). Half the cycles have zero latency and velocity (nearly static
+// intervals, so the pair's bound is tight against the exact distance of two bodies placed
+// 1e-9..1e-3 of their scale apart).
 #include <gtest/gtest.h>
 #include <mpfr.h>
 
@@ -295,6 +296,7 @@ bool jointMotion(const Joint& joint, const Big& target_in, double lo, double hi,
 
 struct Counts {
   long sweeps = 0;
+  long realtime = 0;  // of which in real-time mode (two cycles, eq. 30-31)
   long configurations = 0;
   long skipped = 0;  // angle certificates that failed (expected 0)
   long containment = 0;
@@ -558,7 +560,17 @@ void runCycle(int index, std::uint64_t seed, Counts& counts) {
     b.shape = Ssch(points, b.shape.radius());
   }
   Checker checker(c.model, c.settings);
-  checker.cycle(c.q, c.qd, CheckMode::kPlain);
+  if (index % 2 == 0) {
+    checker.cycle(c.q, c.qd, CheckMode::kPlain);
+  } else {
+    // Real-time mode: a cycle 10 ms earlier, then this one, so the bound is last cycle's carried
+    // over by eq. 30-31 (with their rounding allowance) and improved by GJK iterations.
+    std::vector<double> before = c.q;
+    for (std::size_t j = 0; j < before.size(); ++j) before[j] -= 0.01 * c.qd[j];
+    checker.cycle(before, c.qd, CheckMode::kRealtime);
+    checker.cycle(c.q, c.qd, CheckMode::kRealtime);
+    ++counts.realtime;
+  }
   ++counts.sweeps;
   const Kinematics& k = checker.kinematics();
   const Model& model = checker.model();
@@ -650,14 +662,15 @@ TEST(SweepRoundingExact, NearTouchingSweepsAreExactSupersetsAndBoundsHold) {
     if (HasFatalFailure()) return;
   }
   std::printf(
-      "[ rounding ] budget %s: %ld sweeps, %ld configurations (%ld skipped), %ld containment "
-      "checks (%ld exact, %ld within 1e3 u of the boundary, min exact slack %.3g u), %ld "
-      "containment violations; %ld positive pair bounds (%ld exact, %ld within 1e3 u), %ld "
+      "[ rounding ] budget %s: %ld sweeps (%ld real-time), %ld configurations (%ld skipped), "
+      "%ld containment checks (%ld exact, %ld within 1e3 u of the boundary, min exact slack "
+      "%.3g u), %ld containment violations; %ld positive pair bounds (%ld exact, %ld within 1e3 "
+      "u), %ld "
       "distance violations; largest volume %d points\n",
-      rounding::kOn ? "on" : "OFF", counts.sweeps, counts.configurations, counts.skipped,
-      counts.containment, counts.containment_exact, counts.near_touching, counts.min_slack_ulps,
-      counts.containment_violations, counts.pairs, counts.pairs_exact, counts.pair_tight,
-      counts.distance_violations, counts.max_volume_points);
+      rounding::kOn ? "on" : "OFF", counts.sweeps, counts.realtime, counts.configurations,
+      counts.skipped, counts.containment, counts.containment_exact, counts.near_touching,
+      counts.min_slack_ulps, counts.containment_violations, counts.pairs, counts.pairs_exact,
+      counts.pair_tight, counts.distance_violations, counts.max_volume_points);
   EXPECT_EQ(counts.sweeps, sweeps);
   EXPECT_EQ(counts.skipped, 0);
   EXPECT_GE(counts.configurations, sweeps * kConfigurations);

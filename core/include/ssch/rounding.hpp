@@ -28,7 +28,7 @@
 //  (B) Eigen::AngleAxisd(x, a~).toRotationMatrix() with a~ = fl(a / |a|) (|a~_i - a_i/|a|| <=
 //      gamma_5 |a_i|/|a|) differs from the exact rotation by x about a / |a| by at most 48 u in
 //      the Frobenius norm: the terms (1-c) a a^T, c I and s [a]x carry gamma_14, 2u (cos), gamma_7
-//      and 2u (sin) against unit-norm matrices. kRotation = 64.
+//      and 2u (sin) against unit-norm matrices. kRotation = 64 below.
 //  (C) originPose (a product of three angle-axis quaternions, then Eigen's quaternion-to-matrix
 //      formula) differs from the exact Rz Ry Rx by at most 330 u (quaternion error <= 24.5 u, the
 //      formula is 12-Lipschitz near unit quaternions, 27 u for its own evaluation).
@@ -38,7 +38,8 @@
 //      of the exact distance of p from the axis line. kRho = 24.
 //  (F) A composite map M~ = fl(O~ L~) (origin times joint map) with |O~|_F <= 1.75 differs from
 //      O L by (1.75 gamma_3 + kOrigin) |L~|_F + |L~ - L|_F; with (A) the per-norm coefficient of a
-//      map with |L|_F <= lambda is (1.75 gamma_3 + kOrigin + 1.75 gamma_4) lambda = 396 lambda.
+//      map with |L|_F <= lambda is (1.75 gamma_3 + kOrigin + 1.75 gamma_4) lambda = kMap lambda,
+//      kMap = 396.25.
 //  (G) A computed angle x~ with |x~ - x| <= delta moves a point at radial distance rho by at most
 //      delta rho: |R(x~) p - R(x) p| = 2 |sin((x~ - x) / 2)| rho.
 //
@@ -68,6 +69,14 @@ inline constexpr double kOn = SSCH_ROUNDING_BUDGET ? 1.0 : 0.0;
 constexpr double gamma(int n) {
   return n * kUnit / (1.0 - n * kUnit);
 }
+
+/// The lemmas' constants, in units of u.
+inline constexpr double kRotation = 64.0;                          ///< (B), derived 48
+inline constexpr double kOrigin = 384.0;                           ///< (C), derived 330
+inline constexpr double kProjector = 12.0;                         ///< (D)
+inline constexpr double kRho = 24.0;                               ///< (E), derived 20
+inline constexpr double kMap = 1.75 * 3.0 + kOrigin + 1.75 * 4.0;  ///< (F), per unit of |L|_F
+inline constexpr double kSqrt3 = 1.7320508075688773;
 
 /// The budget of one sweep step, in metres: the output radius gets
 ///   per_norm * N + per_rho * rho + offset
@@ -102,49 +111,47 @@ inline SweepBudget sweepBudget(SweepFormula formula, double lo, double hi,
   SweepBudget b{0.0, 0.0, 8.0 * u * translation_norm};
   switch (formula) {
     case SweepFormula::kFixed:
-      // (F) with L = I, lambda = sqrt 3: 396 * 1.7321 = 686.
-      b.per_norm = 688.0 * u;
+      b.per_norm = kMap * kSqrt3 * u;  // (F) with L = I, |L|_F = sqrt 3: 687 u
       break;
     case SweepFormula::kPrismatic:
       // L = I as above; the shift s = x a (x = (lo + hi) / 2, lo or hi) is fl(x~ a~) with
-      // |s~ - s| <= gamma_7 |x|, then rotated by O~ (kOrigin + 1.75 gamma_4) |x|; trans1's
-      // radius fl(hi - lo) / 2 may round down by u |x|: (7 + 384 + 7 + 1) -> 400 u |x|.
-      b.per_norm = 688.0 * u;
-      b.offset += 400.0 * u * magnitude;
+      // |s~ - s| <= gamma_7 |x|, then rotated by O~: (kOrigin + 1.75 gamma_4) |x|; trans1's
+      // radius fl(hi - lo) / 2 may round down by u |x|.
+      b.per_norm = kMap * kSqrt3 * u;
+      b.offset += (7.0 + kOrigin + 7.0 + 1.0) * u * magnitude;
       break;
     case SweepFormula::kCirc1:
-      // lambda = sqrt 3: 686; |L~ - L| <= kRotation + sqrt 3 u (the mean) = 66; the radius
-      // sin(phi) rho with rho~: + kRho. sin(phi~) with phi~ = fl(fl(hi - lo) / 2) is at most
-      // gamma_6 below sin(phi) (phi <= pi / 2, so phi <= (pi / 2) sin phi): per rho 6 u.
-      b.per_norm = 784.0 * u;
+      // |L|_F <= sqrt 3; |L~ - L| <= kRotation + sqrt 3 u (the mean); the radius sin(phi) rho~:
+      // + kRho. sin(phi~) with phi~ = fl(fl(hi - lo) / 2) is at most gamma_6 below sin(phi)
+      // (phi <= pi / 2, so phi <= (pi / 2) sin phi): per rho 6 u. In all 785 u.
+      b.per_norm = (kMap * kSqrt3 + kRotation + kSqrt3 + kRho) * u;
       b.per_rho = 6.0 * u;
       break;
     case SweepFormula::kCirc2:
-      // lambda <= sqrt 3 + f sqrt 2 <= 2.44 (f <= 1/2): 966; |L~ - L| <= kRotation (1 + f) +
-      // f (2 x 12 + products 12) + sums 3 = 111; radius f rho with rho~: + kRho / 2.
+      // |L|_F <= sqrt 3 + f sqrt 2 <= 2.44 (f <= 1/2); |L~ - L| <= kRotation (1 + f) +
+      // f (2 kProjector + 12 for the products) + 3 for the sums; the radius f rho~: + kRho / 2.
       // f~ = fl(fl(1 - cos(phi~)) / 2) is within 3 u of f (absolute), in the shift and in the
       // radius: 6 u per rho; mid~ = fl(lo + phi~) is within 1.5 u (|lo| + |hi|) of lo + phi,
-      // which moves the shift f R(mid) u by f that rho (G): per rho u (|lo| + |hi|).
-      b.per_norm = 1096.0 * u;
+      // which moves the shift f R(mid) u by f times that times rho (G): per rho u (|lo| + |hi|).
+      // In all 1096 u per norm.
+      b.per_norm =
+          (kMap * 2.44 + 1.5 * kRotation + 0.5 * (2.0 * kProjector + 12.0) + 3.0 + kRho / 2) * u;
       b.per_rho = (6.0 + std::abs(lo) + std::abs(hi)) * u;
       break;
     case SweepFormula::kCircS:
-      // lambda <= sqrt(1 + 2 / cos^2 da) <= 3 (da <= pi / 3): 1188; |L~ - L| <= 2 kRotation +
-      // 3 x 12 (projectors) + 22 (products and sums) = 183. Per rho: 1 / cos(da~) within 7 u
-      // relative (<= 14 u absolute); the angle fl(lo + fl((2s+1) da~)) within
-      // u |lo| + gamma_3 (hi - lo) + u (hi - lo) of lo + (2s+1) da, times the scale <= 2 (G).
-      b.per_norm = 1376.0 * u;
-      b.per_rho = (16.0 + 2.0 * std::abs(lo) + 9.0 * width) * u;
+    case SweepFormula::kCircSFull:
+      // |L|_F <= sqrt(1 + 2 / cos^2 da) <= 3 (da <= pi / 3); |L~ - L| <= 2 kRotation (the scale
+      // times a rotation) + 3 kProjector + 22 for the products and sums. In all 1375 u per norm.
+      // Per rho: 1 / cos(da~) is within 7 u relative (<= 14 u absolute) of 1 / cos(da); the
+      // angle fl(lo + fl((2s+1) da~)) is within u |lo| + gamma_3 (hi - lo) + u (hi - lo) of
+      // lo + (2s+1) da, and the full circle's corners fl(fl(2 pi~ k) / (N+2)) within
+      // gamma_3 2 pi (19 u) of 2 pi k / (N+2), each times the scale <= 2 (G).
+      b.per_norm = (kMap * 3.0 + 2.0 * kRotation + 3.0 * kProjector + 22.0) * u;
+      b.per_rho = formula == SweepFormula::kCircS ? (16.0 + 2.0 * std::abs(lo) + 9.0 * width) * u
+                                                  : (14.0 + 2.0 * 19.0 + 4.0) * u;
       break;
     case SweepFormula::kCircleCentre:
-      // L = A: lambda = 1: 396, + (D) 12, + kRho (radius rho) = 432.
-      b.per_norm = 440.0 * u;
-      break;
-    case SweepFormula::kCircSFull:
-      // As circS; the corner angles fl(fl(2 pi~ k) / (N+2)) are within gamma_3 2 pi (19 u) of
-      // 2 pi k / (N+2), times the scale <= 2, plus the scale's 14 u.
-      b.per_norm = 1376.0 * u;
-      b.per_rho = 56.0 * u;
+      b.per_norm = (kMap + kProjector + kRho) * u;  // L = A, |A|_F = 1; radius rho~: 433 u
       break;
   }
   return b;
