@@ -11,10 +11,8 @@ namespace ssch::lanes {
 
 using Pair = double __attribute__((vector_size(16)));
 
-/// Coordinate `c` (0, 1, 2 = x, y, z) of points l0 and l1 of a packed xyz array.
-inline Pair gather(const double* xyz, std::size_t l0, std::size_t l1, int c) {
-  return Pair{xyz[3 * l0 + c], xyz[3 * l1 + c]};
-}
+/// Coordinate `c` (0, 1, 2 = x, y, z) of the packed xyz points at p0 and p1.
+inline Pair gather(const double* p0, const double* p1, int c) { return Pair{p0[c], p1[c]}; }
 
 /// Lane by lane a > b ? a : b (one maxpd on x86-64, which is exactly that; GCC does not emit it
 /// for the conditional itself because of NaN and signed-zero rules).

@@ -27,36 +27,101 @@ Ssch::Ssch(std::vector<Vec3> points, double radius, const std::string& context)
   }
 }
 
-std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction) {
-  // Two running maxima, one per lane of a lanes::Pair: lane 0 scans the even indices, lane 1 the
-  // odd ones, each in ascending order and keeping its first maximum; the lanes are merged by value
-  // and then by the lower index, so the result is exactly the single scan's. An odd last point
-  // fills both lanes. (Scalar interleaved maxima measured slower than one scan; the vector lanes
-  // halve the instructions per point.)
-  using lanes::Pair;
-  const std::size_t n = points.size();
-  const double* xyz = points.data()->data();
-  const double dx = direction.x(), dy = direction.y(), dz = direction.z();
-  Pair best = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  Pair best_index = {0.0, 0.0};  // indices as doubles (exact below 2^53): one select for both
-  Pair index = {0.0, 1.0};
-  const auto scan = [&](std::size_t l0, std::size_t l1) {
-    const Pair dot = lanes::gather(xyz, l0, l1, 0) * dx + lanes::gather(xyz, l0, l1, 1) * dy +
-                     lanes::gather(xyz, l0, l1, 2) * dz;
+namespace {
+
+// Running maxima in the W lanes of vector type V: lane j scans the indices l with l = j mod W in
+// ascending order and keeps its first maximum; the lanes are merged by value and then by the lower
+// index, so the result is exactly the single scan's (largest dot product, lowest index on ties).
+// The last, partial group repeats the last point in its spare lanes. Every lane evaluates
+// (x dx + y dy) + z dz, so the choice does not depend on W or on the instruction set. (Scalar
+// interleaved maxima measured slower than one scan; the vector lanes need about half the
+// instructions per point with two lanes and a quarter with four.)
+template <typename V, int W>
+[[gnu::always_inline]] inline std::size_t scanSupport(const double* xyz, std::size_t n, double dx,
+                                                      double dy, double dz) {
+  V best;
+  V best_index;  // indices as doubles (exact below 2^53): one select for value and index
+  V index;
+  for (int j = 0; j < W; ++j) {
+    best[j] = -std::numeric_limits<double>::infinity();
+    best_index[j] = 0.0;
+    index[j] = j;
+  }
+  const auto scan = [&](const std::size_t* at) {
+    V x, y, z;
+    for (int j = 0; j < W; ++j) {
+      x[j] = xyz[3 * at[j]];
+      y[j] = xyz[3 * at[j] + 1];
+      z[j] = xyz[3 * at[j] + 2];
+    }
+    const V dot = x * dx + y * dy + z * dz;
     best_index = dot > best ? index : best_index;
-    best = lanes::max(dot, best);
+    best = dot > best ? dot : best;
   };
+  std::size_t at[W];
   std::size_t l = 0;
-  for (; l + 1 < n; l += 2) {
-    scan(l, l + 1);
-    index += 2.0;
+  for (; l + W <= n; l += W) {
+    for (int j = 0; j < W; ++j) at[j] = l + j;
+    scan(at);
+    index += static_cast<double>(W);
   }
   if (l < n) {
-    index[1] = index[0];
-    scan(l, l);
+    for (int j = 0; j < W; ++j) {
+      at[j] = std::min(l + j, n - 1);
+      index[j] = static_cast<double>(at[j]);
+    }
+    scan(at);
   }
-  const bool odd_wins = best[1] > best[0] || (best[1] == best[0] && best_index[1] < best_index[0]);
-  return static_cast<std::size_t>(odd_wins ? best_index[1] : best_index[0]);
+  int winner = 0;
+  for (int j = 1; j < W; ++j) {
+    if (best[j] > best[winner] || (best[j] == best[winner] && best_index[j] < best_index[winner]))
+      winner = j;
+  }
+  return static_cast<std::size_t>(best_index[winner]);
+}
+
+}  // namespace
+
+namespace detail {
+
+std::size_t supportIndexBaseline(std::span<const Vec3> points, const Vec3& direction) {
+  return scanSupport<lanes::Pair, 2>(points.data()->data(), points.size(), direction.x(),
+                                     direction.y(), direction.z());
+}
+
+#if defined(__x86_64__)
+// The same scan in four lanes, compiled for AVX2 (without FMA, so it rounds exactly as the
+// baseline does); chosen at run time on CPUs that have it.
+using Quad = double __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) std::size_t supportIndexAvx2(std::span<const Vec3> points,
+                                                             const Vec3& direction) {
+  return scanSupport<Quad, 4>(points.data()->data(), points.size(), direction.x(), direction.y(),
+                              direction.z());
+}
+
+bool hasAvx2() {
+  static const bool avx2 = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return avx2;
+}
+#else
+std::size_t supportIndexAvx2(std::span<const Vec3> points, const Vec3& direction) {
+  return supportIndexBaseline(points, direction);
+}
+
+bool hasAvx2() {
+  return false;
+}
+#endif
+
+}  // namespace detail
+
+std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction) {
+  return detail::hasAvx2() ? detail::supportIndexAvx2(points, direction)
+                           : detail::supportIndexBaseline(points, direction);
 }
 
 Vec3 supportPoint(const SschView& ssch, const Vec3& direction) {

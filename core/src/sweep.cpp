@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 namespace ssch {
 namespace {
@@ -168,62 +169,126 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
   return s;
 }
 
-SweepOutput applySweep(const JointSweep& s, std::span<const Vec3> points, double radius,
-                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
-                       double* max_move) {
-  // Two input points at a time, one per lane of a Pair, on the raw coordinates (Vec3 is three
-  // packed doubles), one map at a time so its entries stay in registers. Eigen's fixed-size 3x3
-  // product on unaligned vectors cost about three times as many instructions, and this loop is
-  // most of a real-time cycle's fixed part. An odd last point fills both lanes (it is computed
-  // and stored twice, identically), so every point takes the same path and is rounded the same.
-  const std::size_t n = points.size();
+namespace {
+
+// The point loop of applySweep in the W lanes of vector type V: W input points at a time, on the
+// raw coordinates (Vec3 is three packed doubles), one map at a time so its entries stay in
+// registers. Eigen's fixed-size 3x3 product on unaligned vectors cost about three times as many
+// instructions, and this loop is most of a real-time cycle's fixed part. A partial last group
+// repeats the last point in its spare lanes (computed and stored again, identically), so every
+// point takes the same path, and every lane evaluates the same expressions in the same order:
+// each output is what the one-point formula rounds to, whatever W and the instruction set.
+// Returns max rho^2 and, with `measure`, max |p - p'|^2 over the overwritten points (eq. 30).
+template <typename V, int W>
+[[gnu::always_inline]] inline void sweepPoints(const JointSweep& s, const double* __restrict in,
+                                               std::size_t n, double* __restrict dst, bool measure,
+                                               double& rho2, double& move2) {
   const std::size_t m = static_cast<std::size_t>(s.count);
-  const std::size_t pairs = (n + 1) / 2;
-  const double* __restrict in = points.data()->data();  // (in and out never overlap)
-  double* __restrict dst = out.data()->data();
-  const auto second = [n](std::size_t i) { return std::min(2 * i + 1, n - 1); };
-  const auto load = [in](std::size_t l0, std::size_t l1, int c) {
-    return lanes::gather(in, l0, l1, c);
-  };
-  Pair max_rho2 = {0.0, 0.0};
   const double ax = s.axis.x(), ay = s.axis.y(), az = s.axis.z();
-  for (std::size_t i = 0; i < pairs; ++i) {
-    const Pair x = load(2 * i, second(i), 0), y = load(2 * i, second(i), 1),
-               z = load(2 * i, second(i), 2);
-    // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel for points near the axis.
-    const Pair along = x * ax + y * ay + z * az;
-    const Pair ux = x - along * ax, uy = y - along * ay, uz = z - along * az;
-    const Pair r2 = ux * ux + uy * uy + uz * uz;
-    max_rho2 = lanes::max(r2, max_rho2);
-  }
-  Pair max_move2 = {0.0, 0.0};
-  for (std::size_t k = 0; k < m; ++k) {
+  V max_rho2 = V{} + 0.0;
+  V max_move2 = V{} + 0.0;
+  // Map k over all points; the first pass also takes rho, and with `measure` eq. 30's moves.
+  const auto pass = [&](std::size_t k, auto with_rho, auto with_move) {
     // The map's entries in locals: stores to `dst` could otherwise alias them for the compiler.
     const Matrix3& a = s.linear[k];
     const double a00 = a(0, 0), a01 = a(0, 1), a02 = a(0, 2), a10 = a(1, 0), a11 = a(1, 1),
                  a12 = a(1, 2), a20 = a(2, 0), a21 = a(2, 1), a22 = a(2, 2);
     const double tx = s.translation[k].x(), ty = s.translation[k].y(), tz = s.translation[k].z();
-    for (std::size_t i = 0; i < pairs; ++i) {
-      const std::size_t l0 = 2 * i, l1 = second(i);
-      const Pair x = load(l0, l1, 0), y = load(l0, l1, 1), z = load(l0, l1, 2);
-      const Pair ox = a00 * x + a01 * y + a02 * z + tx;
-      const Pair oy = a10 * x + a11 * y + a12 * z + ty;
-      const Pair oz = a20 * x + a21 * y + a22 * z + tz;
-      double* o0 = dst + 3 * (l0 * m + k);
-      double* o1 = dst + 3 * (l1 * m + k);
-      if (max_move) {  // eq. 30: the points' moves since the last cycle (out still holds them)
-        const Pair dx = ox - Pair{o0[0], o1[0]}, dy = oy - Pair{o0[1], o1[1]},
-                   dz = oz - Pair{o0[2], o1[2]};
-        const Pair d2 = dx * dx + dy * dy + dz * dz;
-        max_move2 = lanes::max(d2, max_move2);
+    for (std::size_t l = 0; l < n; l += W) {
+      std::size_t at[W];
+      V x, y, z;
+      for (int j = 0; j < W; ++j) {
+        at[j] = std::min(l + j, n - 1);
+        x[j] = in[3 * at[j]];
+        y[j] = in[3 * at[j] + 1];
+        z[j] = in[3 * at[j] + 2];
       }
-      o0[0] = ox[0], o0[1] = oy[0], o0[2] = oz[0];
-      o1[0] = ox[1], o1[1] = oy[1], o1[2] = oz[1];
+      if constexpr (decltype(with_rho)::value) {
+        // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel near the axis.
+        const V along = x * ax + y * ay + z * az;
+        const V ux = x - along * ax, uy = y - along * ay, uz = z - along * az;
+        const V r2 = ux * ux + uy * uy + uz * uz;
+        max_rho2 = r2 > max_rho2 ? r2 : max_rho2;
+      }
+      const V ox = a00 * x + a01 * y + a02 * z + tx;
+      const V oy = a10 * x + a11 * y + a12 * z + ty;
+      const V oz = a20 * x + a21 * y + a22 * z + tz;
+      if constexpr (decltype(with_move)::value) {  // eq. 30: moves since the last cycle
+        V old_x, old_y, old_z;
+        for (int j = 0; j < W; ++j) {
+          const double* o = dst + 3 * (at[j] * m + k);
+          old_x[j] = o[0];
+          old_y[j] = o[1];
+          old_z[j] = o[2];
+        }
+        const V dx = ox - old_x, dy = oy - old_y, dz = oz - old_z;
+        const V d2 = dx * dx + dy * dy + dz * dz;
+        max_move2 = d2 > max_move2 ? d2 : max_move2;
+      }
+      for (int j = 0; j < W; ++j) {
+        double* o = dst + 3 * (at[j] * m + k);
+        o[0] = ox[j];
+        o[1] = oy[j];
+        o[2] = oz[j];
+      }
     }
+  };
+  const auto all = [&](auto with_move) {
+    pass(0, std::true_type{}, with_move);
+    for (std::size_t k = 1; k < m; ++k) pass(k, std::false_type{}, with_move);
+  };
+  if (measure) {
+    all(std::true_type{});
+  } else {
+    all(std::false_type{});
   }
+  rho2 = 0.0;
+  move2 = 0.0;
+  for (int j = 0; j < W; ++j) {
+    rho2 = std::max(rho2, max_rho2[j]);
+    move2 = std::max(move2, max_move2[j]);
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+void sweepPointsBaseline(const JointSweep& s, const double* in, std::size_t n, double* dst,
+                         bool measure, double& rho2, double& move2) {
+  sweepPoints<Pair, 2>(s, in, n, dst, measure, rho2, move2);
+}
+
+#if defined(__x86_64__)
+// Four lanes, compiled for AVX2 without FMA (so it rounds exactly as the baseline does).
+using Quad = double __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) void sweepPointsAvx2(const JointSweep& s, const double* in,
+                                                     std::size_t n, double* dst, bool measure,
+                                                     double& rho2, double& move2) {
+  sweepPoints<Quad, 4>(s, in, n, dst, measure, rho2, move2);
+}
+#else
+void sweepPointsAvx2(const JointSweep& s, const double* in, std::size_t n, double* dst,
+                     bool measure, double& rho2, double& move2) {
+  sweepPointsBaseline(s, in, n, dst, measure, rho2, move2);
+}
+#endif
+
+}  // namespace detail
+
+SweepOutput applySweep(const JointSweep& s, std::span<const Vec3> points, double radius,
+                       double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
+                       double* max_move) {
+  const std::size_t n = points.size();
+  const std::size_t m = static_cast<std::size_t>(s.count);
+  double max_rho2 = 0.0;
+  double max_move2 = 0.0;
+  (detail::hasAvx2() ? detail::sweepPointsAvx2 : detail::sweepPointsBaseline)(
+      s, points.data()->data(), n, out.data()->data(), max_move != nullptr, max_rho2, max_move2);
   flops += n * (kFlopsRho + m * (kFlopsAffinePoint + (max_move ? kFlopsMovePoint : 0)));
-  if (max_move) *max_move = std::sqrt(std::max(max_move2[0], max_move2[1]));
-  const double rho = std::sqrt(std::max(max_rho2[0], max_rho2[1]));
+  if (max_move) *max_move = std::sqrt(max_move2);
+  const double rho = std::sqrt(max_rho2);
   const double radius_out = radius + s.radius_per_rho * rho + s.radius_offset;
   SweepOutput result;
   // The rounding budget (rounding.hpp): the output contains the exact swept volume of the double

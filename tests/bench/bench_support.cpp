@@ -248,6 +248,21 @@ HullMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
   return canonicalOrder(std::move(hull), points);
 }
 
+std::shared_ptr<const fcl::Convexd> fclConvex(const HullMesh& hull) {
+  auto vertices =
+      std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * hull.triangles.size());
+  for (const auto& t : hull.triangles) {
+    faces->push_back(3);
+    faces->insert(faces->end(), t.begin(), t.end());
+  }
+  auto convex = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()),
+                                               faces, /*throw_if_invalid=*/true);
+  convex->computeLocalAABB();
+  return convex;
+}
+
 HullPair randomSeparatedPair(int count, double gap, std::uint64_t seed) {
   test::Random rng(seed);
   HullPair pair;

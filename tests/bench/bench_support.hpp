@@ -7,8 +7,11 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "fcl/geometry/shape/convex.h"
 
 namespace ssch::bench {
 
@@ -22,6 +25,10 @@ struct HullMesh {
 /// Convex hull of `points` (CGAL::convex_hull_3 into a Surface_mesh). Throws std::runtime_error
 /// when the points do not span a volume.
 HullMesh convexHull(const std::vector<Eigen::Vector3d>& points);
+
+/// The hull as FCL's convex shape (faces as FCL's counted index lists, local AABB computed), the
+/// form both benchmarks hand to fcl::distance.
+std::shared_ptr<const fcl::Convexd> fclConvex(const HullMesh& hull);
 
 /// A separated pair of hulls with `count` vertices each: points on the surfaces of two random
 /// ellipsoids (semi-axes in [0.5, 1], random orientation), so every point is a hull vertex. B is

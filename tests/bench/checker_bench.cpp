@@ -98,21 +98,6 @@ std::filesystem::path humanoidDir() {
   return std::filesystem::path(SSCH_SOURCE_DIR) / "data" / "humanoid";
 }
 
-Geometry convexGeometry(const HullMesh& hull) {
-  auto vertices =
-      std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
-  auto faces = std::make_shared<std::vector<int>>();
-  faces->reserve(4 * hull.triangles.size());
-  for (const auto& t : hull.triangles) {
-    faces->push_back(3);
-    faces->insert(faces->end(), t.begin(), t.end());
-  }
-  auto convex = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()),
-                                               faces, /*throw_if_invalid=*/true);
-  convex->computeLocalAABB();
-  return convex;
-}
-
 Geometry meshGeometry(const TriangleSoup& mesh) {
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
@@ -283,7 +268,7 @@ Scenario buildScenario() {
       hull_max = std::max(hull_max, hull.vertices.size());
       hull_total += hull.vertices.size();
       triangles += mesh.triangles.size();
-      s.convex.push_back(convexGeometry(hull));
+      s.convex.push_back(fclConvex(hull));
       s.mesh.push_back(meshGeometry(mesh));
     }
 

@@ -64,21 +64,6 @@ const char* solverName(Solver s) {
   return "?";
 }
 
-std::shared_ptr<const fcl::Convexd> toFcl(const HullMesh& hull) {
-  auto vertices =
-      std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
-  auto faces = std::make_shared<std::vector<int>>();
-  faces->reserve(4 * hull.triangles.size());
-  for (const auto& t : hull.triangles) {
-    faces->push_back(3);
-    faces->insert(faces->end(), t.begin(), t.end());
-  }
-  auto convex = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()),
-                                               faces, /*throw_if_invalid=*/true);
-  convex->computeLocalAABB();
-  return convex;
-}
-
 // One distance problem, in every solver's representation.
 struct Problem {
   HullMesh a;
@@ -97,8 +82,8 @@ Problem makeProblem(HullMesh a, HullMesh b, double radius) {
   p.a = std::move(a);
   p.b = std::move(b);
   p.radius = radius;
-  p.fcl_a = toFcl(p.a);
-  p.fcl_b = toFcl(p.b);
+  p.fcl_a = fclConvex(p.a);
+  p.fcl_b = fclConvex(p.b);
   p.exact = oracle::exactHullDistanceDetail(p.a.vertices, p.b.vertices);
   return p;
 }

@@ -55,6 +55,16 @@ class Ssch {
 /// The support point of V(r; P) in a unit direction n is p[supportIndex(P, n)] + r n (eq. 32).
 std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction);
 
+namespace detail {
+/// The two implementations supportIndex chooses from (exposed for the test that compares them):
+/// two-lane SSE2 code, the x86-64 baseline, and four-lane AVX2 code, which supportIndex uses when
+/// hasAvx2(). Both return exactly what the single scan above returns; supportIndexAvx2 must only
+/// be called when hasAvx2() (elsewhere than on x86-64 it is the baseline).
+std::size_t supportIndexBaseline(std::span<const Vec3> points, const Vec3& direction);
+std::size_t supportIndexAvx2(std::span<const Vec3> points, const Vec3& direction);
+bool hasAvx2();
+}  // namespace detail
+
 /// Support point of the SSCH in `direction` (need not be unit; zero gives the point itself).
 Vec3 supportPoint(const SschView& ssch, const Vec3& direction);
 

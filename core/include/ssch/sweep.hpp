@@ -75,4 +75,14 @@ SweepOutput applySweep(const JointSweep& sweep, std::span<const Vec3> points, do
                        double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
                        double* max_move = nullptr);
 
+namespace detail {
+/// applySweep's point loop in its two implementations (exposed for the test that compares them;
+/// see detail::supportIndexBaseline in ssch.hpp): rho^2 and eq. 30's squared move, maximised.
+/// sweepPointsAvx2 must only be called when detail::hasAvx2().
+void sweepPointsBaseline(const JointSweep& sweep, const double* in, std::size_t n, double* out,
+                         bool measure, double& max_rho2, double& max_move2);
+void sweepPointsAvx2(const JointSweep& sweep, const double* in, std::size_t n, double* out,
+                     bool measure, double& max_rho2, double& max_move2);
+}  // namespace detail
+
 }  // namespace ssch
