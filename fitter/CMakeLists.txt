@@ -8,6 +8,7 @@ find_library(COLAMD_LIBRARY NAMES colamd REQUIRED)
 find_package(Threads REQUIRED)
 # urdfdom (found at the top level): its model target brings console_bridge and TinyXML, which
 # urdf_loader.cpp uses too (urdfdom's log, the file order of links and joints).
+find_package(NLopt REQUIRED)
 add_library(ssch_lpsolve INTERFACE)
 target_include_directories(ssch_lpsolve SYSTEM INTERFACE ${LPSOLVE_INCLUDE_DIR})
 target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})
@@ -20,6 +21,7 @@ add_library(ssch_fit
   src/initial_guess.cpp
   src/line_search.cpp
   src/slp_optimizer.cpp
+  src/nlopt_optimizer.cpp
   src/validation.cpp
   src/fitter.cpp
   src/mesh_split.cpp
@@ -33,7 +35,7 @@ add_library(ssch::fit ALIAS ssch_fit)
 target_include_directories(ssch_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssch_fit
   PUBLIC ssch::core Threads::Threads
-  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve urdfdom::urdfdom_model ssch_warnings)
+  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve urdfdom::urdfdom_model NLopt::nlopt ssch_warnings)
 
 add_executable(ssch-fit cli/ssch_fit.cpp)
 target_include_directories(ssch-fit PRIVATE ${PROJECT_SOURCE_DIR}/core/cli)

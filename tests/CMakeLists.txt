@@ -1,9 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(ssch_oracle STATIC oracle/exact_distance.cpp oracle/brute_force_distance.cpp oracle/exact_certificate.cpp)
+add_library(ssch_oracle STATIC oracle/exact_distance.cpp oracle/brute_force_distance.cpp oracle/exact_certificate.cpp
+                               oracle/capsule.cpp)
 target_include_directories(ssch_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL ssch_warnings)
+find_package(NLopt REQUIRED)
+target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL NLopt::nlopt ssch_warnings)
+
+# The real robots' bodies for the fitter's regression test and benchmark (urdfdom, assimp).
+find_package(urdfdom REQUIRED)
+add_library(ssch_fit_test_support STATIC fit_support/robot_bodies.cpp)
+target_include_directories(ssch_fit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ssch_fit_test_support PUBLIC ssch::fit PRIVATE urdfdom::urdfdom_model
+                                                                      ssch_warnings)
 
 # One test executable per source file beside the concept it tests.
 function(ssch_add_test name)
@@ -41,6 +50,8 @@ gtest_discover_tests(sweep_rounding_unbudgeted_test DISCOVERY_TIMEOUT 60 TEST_PR
                      TEST_FILTER "*NearTouching*")
 ssch_add_test(fit_optimizer_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_validation_test ssch::fit)
+ssch_add_test(fit_nlopt_test ssch::fit)
+ssch_add_test(fit_capsule_test ssch::fit)
 ssch_add_test(fit_loader_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)

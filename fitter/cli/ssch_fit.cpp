@@ -6,8 +6,10 @@
 //   ssch-fit ROBOT.urdf -o MODEL.json [--split link|file|node|mesh] [--use-visual]
 //            [--package-path NAME=DIR]... [--config FILE.json] [--acceleration A]
 //            [--deceleration B] [options]
-//   options: [--points N] [--restarts 1000] [--seed 1] [--slp-starts 4] [--no-greedy]
+//   options: [--points N|auto[:TOL]] [--restarts 1000] [--seed 1] [--slp-starts 4] [--no-greedy]
 //            [--threads T] [--max-iterations 200] [--mesh-out DIR] [--collada-up-axis] [--quiet]
+//            [--optimizer slp|nlopt-slsqp|nlopt-mma|nlopt-cobyla] [--volume exact|support-grid]
+//            [--gradient analytic|numeric]
 //
 // Every input is loaded and checked before anything is fitted; nothing is written unless every
 // body was fitted and validated. Exit code 0 on success, 2 on bad input (one line on stderr
@@ -243,6 +245,7 @@ int run(const Settings& settings) {
     fit::FitOptions options = settings.fit;
     if (auto it = config.points.find(input.name); it != config.points.end()) {
       options.points = it->second;
+      options.points_auto = false;  // a per-body n overrides --points auto too
     }
     bodies.push_back({input.name, fit::fitBody(plan.points[i], input.source, options, progress)});
   }
@@ -289,9 +292,11 @@ int main(int argc, char** argv) {
   app.add_option("inputs", s.inputs, "mesh files (any format assimp reads), or one robot .urdf")
       ->required();
   app.add_option("-o,--output", s.output, "collision model to write (JSON v1)")->required();
-  app.add_option("--points", s.fit.points, "generating points per body")
-      ->capture_default_str()
-      ->check(CLI::Range(1, ssch::fit::kMaxPoints));
+  std::string points = "4";
+  app.add_option("--points", points,
+                 "generating points per body: N (1..16), or auto[:TOL] for the smallest n in "
+                 "1..8 within TOL (default 0.05) of n + 1's volume")
+      ->capture_default_str();
   app.add_option("--restarts", s.fit.restarts, "random initial guesses per body")
       ->capture_default_str()
       ->check(CLI::Range(1, 100'000'000));
@@ -304,7 +309,19 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 4096));
   std::string optimizer = "slp";
-  app.add_option("--optimizer", optimizer, "optimizer (slp)")->check(CLI::IsMember({"slp"}));
+  app.add_option("--optimizer", optimizer, "local optimizer (NLopt ones for comparison)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"slp", "nlopt-slsqp", "nlopt-mma", "nlopt-cobyla"}));
+  std::string volume = "exact";
+  app.add_option("--volume", volume,
+                 "volume minimised: exact (Steiner) or support-grid (the paper's eq. 32 estimate)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"exact", "support-grid"}));
+  std::string gradient = "analytic";
+  app.add_option("--gradient", gradient,
+                 "SLP derivatives: analytic, or numeric (the paper's, step = step box)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"analytic", "numeric"}));
   app.add_option("--max-iterations", s.fit.slp.max_iterations, "SLP iteration cap")
       ->capture_default_str()
       ->check(CLI::Range(0, 1'000'000));
@@ -337,6 +354,15 @@ int main(int argc, char** argv) {
     return code;
   }
   s.fit.greedy_start = !no_greedy;
+  s.fit.optimizer = ssch::fit::parseOptimizer(optimizer);
+  try {
+    ssch::fit::applyPointsSpec(points, s.fit);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ssch-fit: " << e.what() << "\n";
+    return 2;
+  }
+  if (volume == "support-grid") s.fit.volume = ssch::fit::VolumeMode::kSupportGrid;
+  if (gradient == "numeric") s.fit.slp.derivatives = ssch::fit::Derivatives::kNumeric;
   try {
     return run(s);
   } catch (const ssch::InputError& e) {

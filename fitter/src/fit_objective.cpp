@@ -1,10 +1,12 @@
 #include "ssch/fit/fit_objective.hpp"
 
+#include <algorithm>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
 
 #include "ssch/fit/radius.hpp"
+#include "ssch/support_mesh.hpp"
 
 namespace ssch::fit {
 
@@ -14,7 +16,8 @@ double steinerVolume(const SschMeasures& hull, double r) {
          r * (hull.hull_area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
 }
 
-FitObjective::FitObjective(std::vector<Vec3> targets) : targets_(std::move(targets)) {
+FitObjective::FitObjective(std::vector<Vec3> targets, VolumeMode mode)
+    : targets_(std::move(targets)), mode_(mode) {
   if (targets_.empty()) throw std::invalid_argument("FitObjective: no target points");
   Vec3 lo = targets_.front();
   Vec3 hi = targets_.front();
@@ -30,6 +33,7 @@ double FitObjective::radius(std::span<const Vec3> points) const {
 }
 
 double FitObjective::volume(std::span<const Vec3> points, double r) const {
+  if (mode_ == VolumeMode::kSupportGrid) return enclosedVolume(supportMesh({points, r}));  // eq. 32
   return measure({points, r}).volume;
 }
 
@@ -37,11 +41,16 @@ double FitObjective::objective(std::span<const Vec3> points) const {
   return volume(points, radius(points));
 }
 
-VolumeGradient FitObjective::volumeGradient(std::span<const Vec3> points, double r) const {
+VolumeGradient FitObjective::volumeGradient(std::span<const Vec3> points, double r,
+                                            double h) const {
   VolumeGradient gradient;
   gradient.points.assign(points.size(), Vec3::Zero());
-  gradient.radius = measure({points, r}).area;
-  const double h = kGradientStep * scale_;
+  if (mode_ == VolumeMode::kExact) {
+    gradient.radius = measure({points, r}).area;
+  } else {
+    const double lo = std::max(r - h, 0.0);
+    gradient.radius = (volume(points, r + h) - volume(points, lo)) / (r + h - lo);
+  }
   std::vector<Vec3> moved(points.begin(), points.end());
   for (std::size_t i = 0; i < points.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
@@ -56,6 +65,10 @@ VolumeGradient FitObjective::volumeGradient(std::span<const Vec3> points, double
     }
   }
   return gradient;
+}
+
+VolumeGradient FitObjective::volumeGradient(std::span<const Vec3> points, double r) const {
+  return volumeGradient(points, r, kGradientStep * scale_);
 }
 
 }  // namespace ssch::fit

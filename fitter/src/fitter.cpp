@@ -15,8 +15,159 @@
 
 namespace ssch::fit {
 
-FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitOptions& options,
-                   const FitProgress& progress) {
+std::string optimizerName(Optimizer optimizer) {
+  switch (optimizer) {
+    case Optimizer::kSlp:
+      return "slp";
+    case Optimizer::kNloptSlsqp:
+      return nloptName(NloptAlgorithm::kSlsqp);
+    case Optimizer::kNloptMma:
+      return nloptName(NloptAlgorithm::kMma);
+    case Optimizer::kNloptCobyla:
+      return nloptName(NloptAlgorithm::kCobyla);
+  }
+  throw std::invalid_argument("unknown optimizer");
+}
+
+Optimizer parseOptimizer(const std::string& name) {
+  for (Optimizer o :
+       {Optimizer::kSlp, Optimizer::kNloptSlsqp, Optimizer::kNloptMma, Optimizer::kNloptCobyla}) {
+    if (optimizerName(o) == name) return o;
+  }
+  throw std::invalid_argument("unknown optimizer '" + name +
+                              "' (slp, nlopt-slsqp, nlopt-mma, nlopt-cobyla)");
+}
+
+namespace {
+
+/// One local optimization from `start` with the optimizer the options choose.
+LocalResult optimizeLocally(const FitObjective& objective, const std::vector<Vec3>& start,
+                            const FitOptions& options, const std::function<void(int)>& progress) {
+  NloptOptions nlopt = options.nlopt;
+  switch (options.optimizer) {
+    case Optimizer::kSlp: {
+      SlpOptions slp = options.slp;
+      slp.on_iteration = progress;
+      return optimizeSlp(objective, start, slp);
+    }
+    case Optimizer::kNloptSlsqp:
+      nlopt.algorithm = NloptAlgorithm::kSlsqp;
+      break;
+    case Optimizer::kNloptMma:
+      nlopt.algorithm = NloptAlgorithm::kMma;
+      break;
+    case Optimizer::kNloptCobyla:
+      nlopt.algorithm = NloptAlgorithm::kCobyla;
+      break;
+  }
+  LocalResult result = optimizeNlopt(objective, start, nlopt);
+  if (progress) progress(options.slp.max_iterations);
+  return result;
+}
+
+/// The best of the local optimizations at n points from the random, greedy and `extra` starts.
+struct Search {
+  LocalResult best;
+  InitialGuess start;     ///< where `best` came from
+  double initial_volume;  ///< of the best random pick
+  int starts = 0;
+};
+
+Search searchPoints(const FitObjective& objective, const FitOptions& options, int n,
+                    std::vector<InitialGuess> extra, const std::function<void(double)>& report) {
+  // Shares of the time, for the progress bar only.
+  constexpr double kRestartShare = 0.4;
+  constexpr double kSlpShare = 0.55;
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  InitialGuessOptions guess_options;
+  guess_options.points = n;
+  guess_options.restarts = options.restarts;
+  guess_options.seed = options.seed;
+  guess_options.threads = threads;
+  guess_options.keep = std::max(options.slp_starts, 1);
+  std::vector<InitialGuess> guesses = randomInitialGuesses(
+      objective, guess_options, [&](int done, int total) { report(kRestartShare * done / total); });
+  const double initial_volume = guesses.front().volume;
+  if (options.greedy_start) guesses.push_back(greedyInitialGuess(objective, n));
+  for (InitialGuess& guess : extra) guesses.push_back(std::move(guess));
+
+  // A local optimization from every start, on up to `threads` threads; each run is
+  // deterministic and the choice is made in start order, so the result does not depend on the
+  // threads.
+  std::vector<LocalResult> results(guesses.size());
+  std::vector<int> iterations(guesses.size(), 0);
+  std::mutex mutex;
+  std::atomic<std::size_t> next(0);
+  std::exception_ptr failure;
+  auto work = [&] {
+    try {
+      for (std::size_t k; (k = next.fetch_add(1)) < guesses.size();) {
+        auto on_iteration = [&, k](int iteration) {
+          const std::lock_guard lock(mutex);
+          iterations[k] = iteration;
+          int sum = 0;
+          for (int it : iterations) sum += it;
+          const double share = static_cast<double>(sum) / (static_cast<double>(guesses.size()) *
+                                                           std::max(1, options.slp.max_iterations));
+          report(kRestartShare + kSlpShare * share);
+        };
+        results[k] = optimizeLocally(objective, guesses[k].points, options, on_iteration);
+        if (!(results[k].volume <= guesses[k].volume)) {  // the optimizers only descend; be sure
+          results[k].points = guesses[k].points;
+          results[k].radius = guesses[k].radius;
+          results[k].volume = guesses[k].volume;
+        }
+      }
+    } catch (...) {
+      const std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(guesses.size());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(guesses.size())); ++t) {
+    pool.emplace_back(work);
+  }
+  work();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < results.size(); ++k) {
+    if (results[k].volume < results[best].volume) best = k;
+  }
+  report(kRestartShare + kSlpShare);
+  return {results[best], guesses[best], initial_volume, static_cast<int>(guesses.size())};
+}
+
+/// The capsule start for n >= 3 (an extension of the paper): the best fit at n = 2, with n - 2
+/// more points evenly spaced on its segment. conv P is still the segment, so the start has the
+/// capsule's volume and the fit at n can only be smaller: it is never worse than the fitter's own
+/// capsule (which the tests compare with an independently computed optimal capsule).
+InitialGuess capsuleStart(const FitObjective& objective, const FitOptions& options, int n) {
+  const Search capsule = searchPoints(objective, options, 2, {}, [](double) {});
+  const Vec3 a = capsule.best.points[0];
+  const Vec3 b = capsule.best.points[1];
+  InitialGuess guess;
+  guess.restart = kCapsuleStart;
+  guess.points = {a, b};
+  for (int k = 1; k <= n - 2; ++k) guess.points.push_back(a + (b - a) * (k / (n - 1.0)));
+  guess.radius = objective.radius(guess.points);
+  guess.volume = objective.volume(guess.points, guess.radius);
+  return guess;
+}
+
+std::string startName(int restart) {
+  if (restart == kGreedyStart) return "greedy";
+  if (restart == kCapsuleStart) return "capsule";
+  return "random " + std::to_string(restart);
+}
+
+/// fitBody at the fixed n = options.points.
+FittedBody fitFixed(const BodyPoints& body, const std::string& source, const FitOptions& options,
+                    const FitProgress& progress) {
   if (options.points < 1 || options.points > kMaxPoints) {
     throw std::invalid_argument("fitBody: points must be in 1.." + std::to_string(kMaxPoints));
   }
@@ -25,9 +176,6 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
   auto report = [&](double fraction) {
     if (progress) progress(std::clamp(fraction, 0.0, 1.0));
   };
-  // Shares of the time, for the progress bar only.
-  constexpr double kRestartShare = 0.4;
-  constexpr double kSlpShare = 0.55;
 
   FitStats stats;
   stats.source = source;
@@ -36,87 +184,30 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
   stats.dimension = body.dimension;
   stats.hull_volume = body.hull_volume;
   stats.seed = options.seed;
+  stats.optimizer = optimizerName(options.optimizer);
+  stats.volume_mode = options.volume == VolumeMode::kExact ? "exact" : "support-grid";
 
-  const FitObjective objective(body.hull);
+  const FitObjective objective(body.hull, options.volume);
   std::vector<Vec3> points;
   double radius = 0.0;
-  if (body.hull.size() <= static_cast<std::size_t>(options.points)) {
+  const int n = options.points;
+  if (body.hull.size() <= static_cast<std::size_t>(n)) {
     points = body.hull;
     radius = objective.radius(points);
     stats.initial_volume = objective.volume(points, radius);
   } else {
-    const int threads = options.threads > 0
-                            ? options.threads
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    InitialGuessOptions guess_options;
-    guess_options.points = options.points;
-    guess_options.restarts = options.restarts;
-    guess_options.seed = options.seed;
-    guess_options.threads = threads;
-    guess_options.keep = std::max(options.slp_starts, 1);
-    std::vector<InitialGuess> guesses =
-        randomInitialGuesses(objective, guess_options,
-                             [&](int done, int total) { report(kRestartShare * done / total); });
-    if (options.greedy_start) guesses.push_back(greedyInitialGuess(objective, options.points));
-    stats.slp_starts = static_cast<int>(guesses.size());
+    std::vector<InitialGuess> extra;
+    if (n >= 3 && options.capsule_start) extra.push_back(capsuleStart(objective, options, n));
+    const Search search = searchPoints(objective, options, n, std::move(extra), report);
+    stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);
-    stats.initial_volume = guesses.front().volume;  // the best random pick
-
-    // SLP from every start, on up to `threads` threads; each run is deterministic and the choice
-    // is made in start order, so the result does not depend on the threads.
-    std::vector<SlpResult> results(guesses.size());
-    std::vector<int> iterations(guesses.size(), 0);
-    std::mutex mutex;
-    std::atomic<std::size_t> next(0);
-    std::exception_ptr failure;
-    auto work = [&] {
-      try {
-        for (std::size_t k; (k = next.fetch_add(1)) < guesses.size();) {
-          SlpOptions slp = options.slp;
-          slp.on_iteration = [&, k](int iteration) {
-            const std::lock_guard lock(mutex);
-            iterations[k] = iteration;
-            int sum = 0;
-            for (int it : iterations) sum += it;
-            const double share =
-                static_cast<double>(sum) /
-                (static_cast<double>(guesses.size()) * std::max(1, options.slp.max_iterations));
-            report(kRestartShare + kSlpShare * share);
-          };
-          results[k] = optimizeSlp(objective, guesses[k].points, slp);
-        }
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next.store(guesses.size());
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(threads, static_cast<int>(guesses.size())); ++t) {
-      pool.emplace_back(work);
-    }
-    work();
-    for (std::thread& thread : pool) thread.join();
-    if (failure) std::rethrow_exception(failure);
-
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < results.size(); ++k) {
-      if (results[k].volume < results[best].volume) best = k;
-    }
-    stats.best_start = guesses[best].restart < 0
-                           ? std::string("greedy")
-                           : "random " + std::to_string(guesses[best].restart);
-    stats.slp_iterations = results[best].iterations;
-    stats.slp_converged = results[best].converged;
-    points = results[best].points;
-    radius = results[best].radius;
-    if (!(results[best].volume <= guesses[best].volume)) {  // SLP only descends; be sure
-      points = guesses[best].points;
-      radius = guesses[best].radius;
-    }
+    stats.initial_volume = search.initial_volume;
+    stats.best_start = startName(search.start.restart);
+    stats.slp_iterations = search.best.iterations;
+    stats.slp_converged = search.best.converged;
+    points = search.best.points;
+    radius = search.best.radius;
   }
-  report(kRestartShare + kSlpShare);
-
   // The promise: every vertex, exactly; raise r if needed, then check again.
   const ValidationResult check = validateExact(points, radius, body.vertices);
   stats.violations = check.violations;
@@ -135,6 +226,79 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
   return {Ssch(std::move(points), radius, source), stats};
 }
 
+}  // namespace
+
+void applyPointsSpec(const std::string& spec, FitOptions& options) {
+  auto number = [&](const std::string& text, auto parse) {
+    std::size_t used = 0;
+    try {
+      const auto value = parse(text, &used);
+      if (used == text.size()) return value;
+    } catch (const std::logic_error&) {
+    }
+    throw std::invalid_argument("--points '" + spec + "': expected N or auto[:TOL]");
+  };
+  if (spec.rfind("auto", 0) == 0) {
+    double tolerance = 0.05;
+    if (spec.size() > 4) {
+      if (spec[4] != ':') throw std::invalid_argument("--points '" + spec + "': expected auto:TOL");
+      tolerance = number(spec.substr(5),
+                         [](const std::string& t, std::size_t* u) { return std::stod(t, u); });
+    }
+    if (!(tolerance >= 0.0 && tolerance <= 1.0)) {
+      throw std::invalid_argument("--points '" + spec + "': TOL must be in [0, 1]");
+    }
+    options.points_auto = true;
+    options.points_tolerance = tolerance;
+    return;
+  }
+  const int n = number(spec, [](const std::string& t, std::size_t* u) { return std::stoi(t, u); });
+  if (n < 1 || n > kMaxPoints) {
+    throw std::invalid_argument("--points '" + spec + "': N must be in 1.." +
+                                std::to_string(kMaxPoints));
+  }
+  options.points = n;
+  options.points_auto = false;
+}
+
+FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitOptions& options,
+                   const FitProgress& progress) {
+  if (!options.points_auto) return fitFixed(body, source, options, progress);
+  // --points auto: fits at n = 1, 2, ... until vol(n) <= (1 + TOL) vol(n + 1); n = kAutoMaxPoints
+  // if no smaller n qualifies. The volumes compared are the validated exact ones.
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<FittedBody> fits;
+  std::vector<double> volumes;
+  FitOptions fixed = options;
+  fixed.points_auto = false;
+  auto fitAt = [&](int n) {
+    fixed.points = n;
+    auto part = [&](double fraction) {
+      if (progress) progress(std::min(1.0, (n - 1 + fraction) / kAutoMaxPoints));
+    };
+    fits.push_back(fitFixed(body, source, fixed, part));
+    volumes.push_back(fits.back().stats.volume);
+  };
+  fitAt(1);
+  std::size_t chosen = 0;
+  for (int n = 1; n < kAutoMaxPoints; ++n) {
+    fitAt(n + 1);
+    chosen = fits.size() - 1;
+    if (volumes[n - 1] <= (1.0 + options.points_tolerance) * volumes[n]) {
+      chosen = n - 1;
+      break;
+    }
+  }
+  FittedBody result = std::move(fits[chosen]);
+  result.stats.points_auto = true;
+  result.stats.points_tolerance = options.points_tolerance;
+  result.stats.auto_volumes = volumes;
+  result.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) progress(1.0);
+  return result;
+}
+
 nlohmann::json fitJson(const FitStats& s) {
   nlohmann::json fit = {
       {"source", s.source},
@@ -147,7 +311,8 @@ nlohmann::json fitJson(const FitStats& s) {
       {"volume_ratio", s.volume_ratio ? nlohmann::json(*s.volume_ratio) : nlohmann::json()},
       {"validated", "exact"},
       {"max_excess", s.max_excess},
-      {"optimizer", "slp"},
+      {"optimizer", s.optimizer},
+      {"volume_mode", s.volume_mode},
       {"restarts", s.restarts},
       {"slp_starts", s.slp_starts},
       {"best_start", s.best_start},
@@ -155,6 +320,9 @@ nlohmann::json fitJson(const FitStats& s) {
       {"slp_iterations", s.slp_iterations},
       {"seconds", s.seconds},
   };
+  if (s.points_auto) {
+    fit["points_auto"] = {{"tolerance", s.points_tolerance}, {"volumes", s.auto_volumes}};
+  }
   return fit;
 }
 

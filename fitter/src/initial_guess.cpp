@@ -130,7 +130,7 @@ InitialGuess greedyInitialGuess(const FitObjective& objective, int points) {
       first = j;
   }
   InitialGuess guess;
-  guess.restart = -1;
+  guess.restart = kGreedyStart;
   guess.points.push_back(targets[first]);
   std::vector<double> d(targets.size());
   while (guess.points.size() < static_cast<std::size_t>(points)) {
@@ -188,13 +188,20 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
         for (int k = chunk * kChunk; k < end; ++k) {
           for (int i = 0; i < n; ++i)
             points[i] = targets[picks[static_cast<std::size_t>(k) * n + i]];
-          const SschMeasures hull = measure({points, 0.0});
-          const double limit = bound.load(std::memory_order_relaxed);
-          if (steinerVolume(hull, 0.0) > limit) continue;
-          double r = enclosingRadiusBounded(points, targets, radiusAtVolume(hull, limit), start);
-          if (steinerVolume(hull, r) > limit) continue;  // r only grows with more targets
-          r = enclosingRadius(points, targets);          // the scan may have stopped early
-          const Candidate candidate{steinerVolume(hull, r), r, k};
+          Candidate candidate{kInf, 0.0, k};
+          if (objective.mode() == VolumeMode::kExact) {
+            const SschMeasures hull = measure({points, 0.0});
+            const double limit = bound.load(std::memory_order_relaxed);
+            if (steinerVolume(hull, 0.0) > limit) continue;
+            double r = enclosingRadiusBounded(points, targets, radiusAtVolume(hull, limit), start);
+            if (steinerVolume(hull, r) > limit) continue;  // r only grows with more targets
+            r = enclosingRadius(points, targets);          // the scan may have stopped early
+            candidate.volume = steinerVolume(hull, r);
+            candidate.radius = r;
+          } else {  // the paper's estimate (eq. 32): no shortcut, every restart is evaluated
+            candidate.radius = enclosingRadius(points, targets);
+            candidate.volume = objective.volume(points, candidate.radius);
+          }
           const std::lock_guard lock(leaders_mutex);
           leaders.insert(candidate);
           bound.store(leaders.bound(), std::memory_order_relaxed);

@@ -23,10 +23,37 @@ const double kSqrt3 = std::sqrt(3.0);
 /// A linearised constraint of eq. 33: d + sum_k g[k] . dP[index[k]] <= r + dr.
 struct Linearised {
   double distance = 0.0;
-  int count = 0;
-  std::array<std::uint32_t, 4> index{};
-  std::array<Vec3, 4> gradient{};
+  std::vector<std::uint32_t> index;
+  std::vector<Vec3> gradient;
 };
+
+/// Step 2 with the paper's numerical derivatives: central differences of the distances of the
+/// targets `constrained` with step h, one coordinate of P at a time.
+void numericConstraintGradients(std::span<const Vec3> points, std::span<const Vec3> targets,
+                                const std::vector<std::uint32_t>& constrained, double h,
+                                std::vector<Linearised>& constraints) {
+  std::vector<Vec3> moved(points.begin(), points.end());
+  for (Linearised& a : constraints) {
+    a.index.resize(points.size());
+    a.gradient.assign(points.size(), Vec3::Zero());
+    for (std::size_t i = 0; i < points.size(); ++i) a.index[i] = static_cast<std::uint32_t>(i);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double plus = points[i][k] + h;
+      const double minus = points[i][k] - h;
+      for (std::size_t c = 0; c < constrained.size(); ++c) {
+        const Vec3& x = targets[constrained[c]];
+        moved[i][k] = plus;
+        const double up = hullDistance(moved, x);
+        moved[i][k] = minus;
+        const double down = hullDistance(moved, x);
+        constraints[c].gradient[i][k] = (up - down) / (plus - minus);
+      }
+      moved[i][k] = points[i][k];
+    }
+  }
+}
 
 struct LpDeleter {
   void operator()(lprec* lp) const { delete_lp(lp); }
@@ -63,7 +90,7 @@ std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
   for (const Linearised& a : constraints) {
     row.clear();
     column.clear();
-    for (int k = 0; k < a.count; ++k) {
+    for (std::size_t k = 0; k < a.index.size(); ++k) {
       for (int axis = 0; axis < 3; ++axis) {
         row.push_back(a.gradient[k][axis]);
         column.push_back(1 + 3 * static_cast<int>(a.index[k]) + axis);
@@ -95,14 +122,14 @@ std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
 
 }  // namespace
 
-SlpResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
-                      const SlpOptions& options) {
+LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
+                        const SlpOptions& options) {
   const std::span<const Vec3> targets = objective.targets();
   const std::size_t n = start.size();
   const double scale = objective.scale() > 0.0 ? objective.scale() : 1.0;
   const double floor = options.min_step * scale;
 
-  SlpResult result;
+  LocalResult result;
   result.points = std::move(start);
   std::vector<PointDistance> pd(targets.size());
   std::vector<double> distance(targets.size());
@@ -121,6 +148,7 @@ SlpResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
 
   std::vector<Vec3> gradient(n);
   std::vector<Linearised> constraints;
+  std::vector<std::uint32_t> constrained;  // the target of each constraint
   std::vector<Vec3> direction(n);
   std::vector<Vec3> trial(n);
   double step = std::max(options.initial_step * scale, floor);
@@ -135,20 +163,28 @@ SlpResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
     ++result.iterations;
 
     // Steps 1-2: linearise the cost and every constraint that can bind inside the box.
-    const VolumeGradient cost = objective.volumeGradient(result.points, r);
+    const bool numeric = options.derivatives == Derivatives::kNumeric;
+    const VolumeGradient cost = numeric ? objective.volumeGradient(result.points, r, step)
+                                        : objective.volumeGradient(result.points, r);
     constraints.clear();
+    constrained.clear();
     const double reach = 2.0 * 1.01 * kSqrt3 * step;
     for (std::size_t j = 0; j < targets.size(); ++j) {
       if (!(distance[j] > 0.0) || r - distance[j] > reach) continue;
       Linearised a;
       a.distance = distance[j];
-      a.count = pd[j].count;
-      pointDistanceGradient(pd[j], gradient);
-      for (int k = 0; k < pd[j].count; ++k) {
-        a.index[k] = pd[j].index[k];
-        a.gradient[k] = gradient[pd[j].index[k]];
+      if (!numeric) {
+        pointDistanceGradient(pd[j], gradient);
+        for (int k = 0; k < pd[j].count; ++k) {
+          a.index.push_back(pd[j].index[k]);
+          a.gradient.push_back(gradient[pd[j].index[k]]);
+        }
       }
-      constraints.push_back(a);
+      constraints.push_back(std::move(a));
+      constrained.push_back(static_cast<std::uint32_t>(j));
+    }
+    if (numeric) {
+      numericConstraintGradients(result.points, targets, constrained, step, constraints);
     }
 
     // Step 3: the LP step.

@@ -2,9 +2,12 @@
 //   hull vertices (hull_points.hpp) -> random initial guesses (initial_guess.hpp) -> SLP
 //   (slp_optimizer.hpp) -> exact validation of every vertex, raising r if needed (validation.hpp).
 // The paper runs the SLP from the single best random initial guess; here it runs from the
-// `slp_starts` best distinct random guesses and from a greedy one (initial_guess.hpp), in
+// `slp_starts` best distinct random guesses, from a greedy one (initial_guess.hpp) and, for
+// n >= 3, from the best capsule (the fit at n = 2 with the other points on its segment), in
 // parallel, and keeps the smallest result (ties: the earlier start), because the problem has
-// local minima (slp_starts = 1 without greedy_start is the paper's method).
+// local minima (slp_starts = 1 without greedy_start and capsule_start is the paper's method).
+// The capsule start makes the fit never worse than the fitter's own capsule: on the real robots
+// the SLP from the other starts alone ended above the optimal capsule on 3 of 48 links at n = 3.
 // The inputs are a body's vertices in its frame, wherever they came from (a mesh file now, a
 // URDF link's collision geometry later); assembling bodies into a model is separate.
 #pragma once
@@ -18,21 +21,40 @@
 #include <vector>
 
 #include "ssch/fit/hull_points.hpp"
+#include "ssch/fit/nlopt_optimizer.hpp"
 #include "ssch/fit/slp_optimizer.hpp"
 #include "ssch/model.hpp"
 
 namespace ssch::fit {
 
 inline constexpr int kMaxPoints = 16;
+/// --points auto tries n = 1..kAutoMaxPoints.
+inline constexpr int kAutoMaxPoints = 8;
+
+/// The local optimizer run from every start: the paper's SLP, or NLopt for comparison.
+enum class Optimizer { kSlp, kNloptSlsqp, kNloptMma, kNloptCobyla };
+
+/// "slp", "nlopt-slsqp", "nlopt-mma", "nlopt-cobyla".
+std::string optimizerName(Optimizer optimizer);
+/// The inverse of optimizerName; throws std::invalid_argument for another name.
+Optimizer parseOptimizer(const std::string& name);
 
 struct FitOptions {
-  int points = 4;  ///< n, 1..kMaxPoints
+  int points = 4;  ///< n, 1..kMaxPoints; ignored with points_auto
+  /// --points auto[:TOL]: the smallest n in 1..kAutoMaxPoints whose volume is within
+  /// points_tolerance (relative) of the volume at n + 1 (kAutoMaxPoints if none is).
+  bool points_auto = false;
+  double points_tolerance = 0.05;
   int restarts = 1000;
   std::uint64_t seed = 1;
-  int slp_starts = 4;        ///< SLP runs from this many of the best random initial guesses
-  bool greedy_start = true;  ///< and from the greedy one (initial_guess.hpp)
-  int threads = 0;           ///< 0: all hardware threads
+  int slp_starts = 4;         ///< SLP runs from this many of the best random initial guesses
+  bool greedy_start = true;   ///< and from the greedy one (initial_guess.hpp)
+  bool capsule_start = true;  ///< and, for n >= 3, from the best capsule (fitter.cpp)
+  int threads = 0;            ///< 0: all hardware threads
+  Optimizer optimizer = Optimizer::kSlp;
+  VolumeMode volume = VolumeMode::kExact;  ///< what the optimizer minimises (fit_objective.hpp)
   SlpOptions slp;
+  NloptOptions nlopt;  ///< its algorithm is set from `optimizer`
 };
 
 struct FitStats {
@@ -40,7 +62,10 @@ struct FitStats {
   std::size_t vertices = 0;       ///< distinct vertices (all validated)
   std::size_t hull_vertices = 0;  ///< extreme points, the p*_j of eq. 33
   int dimension = 0;
-  int points = 0;  ///< n used: min(requested n, hull vertices)
+  int points = 0;                    ///< n used: min(requested n, hull vertices)
+  bool points_auto = false;          ///< n was chosen by --points auto
+  double points_tolerance = 0.0;     ///< its TOL
+  std::vector<double> auto_volumes;  ///< its volumes at n = 1, 2, ... (the ones it fitted)
   double radius = 0.0;
   double volume = 0.0;
   double hull_volume = 0.0;
@@ -50,8 +75,11 @@ struct FitStats {
   double max_excess = 0.0;             ///< by how much r was raised (validation.hpp)
   int restarts = 0;                    ///< 0 when the hull has at most n vertices
   std::uint64_t seed = 0;
-  int slp_starts = 0;      ///< SLP runs made
-  std::string best_start;  ///< the start that won: "random K" (restart K) or "greedy"
+  std::string optimizer = "slp";      ///< optimizerName
+  std::string volume_mode = "exact";  ///< what it minimised: "exact" or "support-grid"
+  int slp_starts = 0;                 ///< local optimizer runs made
+  /// The start that won: "random K" (restart K), "greedy" or "capsule".
+  std::string best_start;
   int slp_iterations = 0;  ///< of the run that won
   bool slp_converged = true;
   double seconds = 0.0;
@@ -65,9 +93,14 @@ struct FittedBody {
 /// Progress of the body in [0, 1]; called from the fitting threads, never concurrently.
 using FitProgress = std::function<void(double fraction)>;
 
-/// Fits one body. With at most n hull vertices the SSCH is the hull itself (r from eq. 34, 0 up
-/// to rounding), without restarts or SLP. The result is validated exactly: it contains every
-/// vertex of `body`. Bit-identical for any `options.threads`.
+/// Sets options.points, or points_auto and points_tolerance, from "N", "auto" or "auto:TOL"
+/// (TOL a fraction in [0, 1], e.g. 0.05). Throws std::invalid_argument with a one-line message.
+void applyPointsSpec(const std::string& spec, FitOptions& options);
+
+/// Fits one body (at options.points, or as options.points_auto chooses). With at most n hull
+/// vertices the SSCH is the hull itself (r from eq. 34, 0 up to rounding), without restarts or SLP.
+/// The result is validated exactly: it contains every vertex of `body`. Bit-identical for any
+/// `options.threads`.
 FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitOptions& options,
                    const FitProgress& progress = {});
 

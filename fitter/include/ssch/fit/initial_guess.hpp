@@ -40,11 +40,15 @@ struct InitialGuessOptions {
   int keep = 1;     ///< how many of the best distinct picks to return (>= 1)
 };
 
+/// InitialGuess::restart of the starts that are not random picks.
+inline constexpr int kGreedyStart = -1;
+inline constexpr int kCapsuleStart = -2;
+
 struct InitialGuess {
   std::vector<Vec3> points;
   double radius = 0.0;  ///< r(P) of eq. 34
   double volume = 0.0;  ///< vol V(r; P)
-  int restart = 0;      ///< index of the winning restart
+  int restart = 0;      ///< index of the winning restart, or kGreedyStart, kCapsuleStart
 };
 
 /// Called after each finished chunk with the number of restarts done so far (from any thread,
@@ -55,7 +59,7 @@ using RestartProgress = std::function<void(int done, int total)>;
 /// point is the target farthest from the targets' centroid, each next one the target farthest
 /// from the hull of the points so far (among near ties, within 1e-9 relative, the one farthest
 /// from the centroid; then the lowest index). On polytope-like bodies this finds the corners,
-/// which random picks rarely all hit; `restart` is -1.
+/// which random picks rarely all hit; `restart` is kGreedyStart.
 InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
 
 /// The best `options.keep` picks (fewer if there are fewer distinct ones), best first.

@@ -2,10 +2,14 @@
 //
 // Variables: the 3n coordinates of P and r. Each iteration, at the current P with r = r(P)
 // (eq. 34):
-//  1. Linearise the cost: c = (d vol/d P, d vol/d r), the first by central differences of the
-//     exact Steiner volume, the second analytically (fit_objective.hpp).
-//  2. Linearise every constraint of eq. 33 with core's analytic point-distance gradient
-//     (point_distance.hpp): d_j + g_j . dP <= r + dr, g_j = d d(p*_j, conv P) / d P.
+//  1. Linearise the cost: c = (d vol/d P, d vol/d r) (fit_objective.hpp).
+//  2. Linearise every constraint of eq. 33: d_j + g_j . dP <= r + dr,
+//     g_j = d d(p*_j, conv P) / d P.
+//  Derivatives::kAnalytic (the default): g_j from core's analytic point-distance gradient
+//  (point_distance.hpp), the cost by central differences with a tiny step (1e-6 x scale), i.e.
+//  the derivatives at the point. Derivatives::kNumeric is the paper's "numerical derivatives with
+//  a given step size": central differences of the cost and of every distance with the step-box
+//  size s as the step, i.e. secants over the region the LP may move in.
 //  3. lp_solve: minimise c . (dP, dr) subject to all of them and the step box |dP|_inf <= s.
 //  4. Brent line search along the LP's dP on t in (0, kLineSearchReach), with r following eq. 34
 //     at every trial point: phi(t) = vol V(r(P + t dP); P + t dP).
@@ -15,7 +19,8 @@
 // when the LP step vanishes, when a box at the floor brings no decrease, or at the cap.
 //
 // The LP omits constraints that provably cannot bind inside the box: |g_j . dP| <= sqrt(3) s
-// (the gradient of a distance to conv P is a convex combination of unit vectors), and at the LP
+// (the gradient of a distance to conv P is a convex combination of unit vectors; a central
+// difference of a 1-Lipschitz function has the same bound), and at the LP
 // optimum r + dr >= r - sqrt(3) s, so a constraint with d_j < r - 2 sqrt(3) s is slack; dr is
 // bounded to [max(-r, -sqrt(3) s), sqrt(3) s], which holds at the optimum. Constraints of
 // targets inside conv P (d_j = 0, zero gradient) reduce to r + dr >= 0, a bound.
@@ -28,7 +33,13 @@
 
 namespace ssch::fit {
 
+enum class Derivatives {
+  kAnalytic,  ///< core's point-distance gradient; the cost's derivative (default)
+  kNumeric,   ///< the paper's: central differences with the step-box size as the step
+};
+
 struct SlpOptions {
+  Derivatives derivatives = Derivatives::kAnalytic;
   int max_iterations = 200;
   double relative_tolerance = 1e-9;
   double initial_step = 0.05;  ///< first step box, as a fraction of the objective's scale
@@ -36,18 +47,9 @@ struct SlpOptions {
   std::function<void(int iteration)> on_iteration;  ///< after each iteration, if set
 };
 
-struct SlpResult {
-  std::vector<Vec3> points;
-  double radius = 0.0;  ///< r(P) of eq. 34 (GJK precision; validation.hpp makes it exact)
-  double volume = 0.0;
-  int iterations = 0;
-  int lp_failures = 0;     ///< iterations whose LP lp_solve could not solve (treated as no step)
-  bool converged = false;  ///< stopped by a tolerance, not by the iteration cap
-};
-
 /// Optimises from `start` (n points).
-SlpResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
-                      const SlpOptions& options = {});
+LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
+                        const SlpOptions& options = {});
 
 /// How far the line search looks along the LP step (t in (0, kLineSearchReach)); beyond 1 so the
 /// step size can grow again.
