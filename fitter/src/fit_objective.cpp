@@ -16,6 +16,18 @@ double steinerVolume(const SschMeasures& hull, double r) {
          r * (hull.hull_area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
 }
 
+double guardedVolume(std::span<const Vec3> points, double r) {
+  double length = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      length = std::max(length, (points[i] - points[j]).norm());
+    }
+  }
+  const double capsule =
+      std::numbers::pi * r * r * (length + 4.0 / 3.0 * r);  // the capsule of the farthest pair
+  return std::max(measure({points, r}).volume, capsule);
+}
+
 FitObjective::FitObjective(std::vector<Vec3> targets, VolumeMode mode)
     : targets_(std::move(targets)), mode_(mode) {
   if (targets_.empty()) throw std::invalid_argument("FitObjective: no target points");
@@ -34,7 +46,7 @@ double FitObjective::radius(std::span<const Vec3> points) const {
 
 double FitObjective::volume(std::span<const Vec3> points, double r) const {
   if (mode_ == VolumeMode::kSupportGrid) return enclosedVolume(supportMesh({points, r}));  // eq. 32
-  return measure({points, r}).volume;
+  return guardedVolume(points, r);
 }
 
 double FitObjective::objective(std::span<const Vec3> points) const {

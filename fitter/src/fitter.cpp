@@ -142,8 +142,9 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
   return {results[best], guesses[best], initial_volume, static_cast<int>(guesses.size())};
 }
 
-/// The capsule start for n >= 3 (an extension of the paper): the best fit at n = 2, with n - 2
-/// more points evenly spaced on its segment. conv P is still the segment, so the start has the
+/// The capsule start for n >= 3 (an extension of the paper): the best fit at n = 2, with its two
+/// end points repeated to n points (exact copies, so conv P is exactly the segment: points
+/// spaced along it would be collinear only up to rounding). The start has the
 /// capsule's volume and the fit at n can only be smaller: it is never worse than the fitter's own
 /// capsule (which the tests compare with an independently computed optimal capsule).
 InitialGuess capsuleStart(const FitObjective& objective, const FitOptions& options, int n) {
@@ -153,7 +154,7 @@ InitialGuess capsuleStart(const FitObjective& objective, const FitOptions& optio
   InitialGuess guess;
   guess.restart = kCapsuleStart;
   guess.points = {a, b};
-  for (int k = 1; k <= n - 2; ++k) guess.points.push_back(a + (b - a) * (k / (n - 1.0)));
+  for (int k = 2; k < n; ++k) guess.points.push_back(k % 2 ? b : a);
   guess.radius = objective.radius(guess.points);
   guess.volume = objective.volume(guess.points, guess.radius);
   return guess;
@@ -219,7 +220,7 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
 
   stats.points = static_cast<int>(points.size());
   stats.radius = radius;
-  stats.volume = measure({points, radius}).volume;
+  stats.volume = guardedVolume(points, radius);
   if (body.hull_volume > 0.0) stats.volume_ratio = stats.volume / body.hull_volume;
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report(1.0);

@@ -1,0 +1,124 @@
+// Regression of the fitter's results (issue 4, "Regression"): every mesh in data/humanoid/meshes
+// and every link of the real robots in ../shared/robots (skipped when absent) fits to within 1% of
+// the volume stored in data/reference/<set>.json, with the options stored there (fewer restarts
+// than the default, to keep the test fast). Every fit also passes the exact validation (fitBody
+// refuses to return an unvalidated body; the test checks the vertices again).
+//
+// The references are made once, with the same code path:
+//   SSCH_WRITE_REFERENCE=1 build/tests/fit_regression_test
+// which rewrites data/reference/*.json (atomically) instead of comparing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fit_support/robot_bodies.hpp"
+#include "ssch/atomic_file.hpp"
+#include "ssch/fit/fitter.hpp"
+#include "ssch/fit/mesh_loader.hpp"
+#include "ssch/fit/validation.hpp"
+
+namespace ssch::fit {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path sourceDir() {
+  const char* source = std::getenv("SSCH_SOURCE_DIR");
+  return source ? fs::path(source) : fs::path(SSCH_SOURCE_DIR_FALLBACK);
+}
+
+struct NamedVertices {
+  std::string name;
+  std::vector<Vec3> vertices;
+};
+
+FitOptions referenceOptions() {
+  FitOptions options;
+  options.points = 4;
+  options.restarts = 100;
+  options.slp_starts = 2;
+  options.seed = 1;
+  options.threads = 2;  // results are bit-identical for any thread count
+  return options;
+}
+
+nlohmann::json optionsJson(const FitOptions& o) {
+  return {{"points", o.points},
+          {"restarts", o.restarts},
+          {"slp_starts", o.slp_starts},
+          {"seed", o.seed},
+          {"optimizer", optimizerName(o.optimizer)}};
+}
+
+void checkSet(const std::string& set, const std::vector<NamedVertices>& bodies) {
+  ASSERT_FALSE(bodies.empty()) << set;
+  const fs::path file = sourceDir() / "data" / "reference" / (set + ".json");
+  const FitOptions options = referenceOptions();
+  const bool write = std::getenv("SSCH_WRITE_REFERENCE") != nullptr;
+  nlohmann::json reference;
+  if (!write) {
+    std::ifstream in(file);
+    ASSERT_TRUE(in) << file << " is missing; make it with SSCH_WRITE_REFERENCE=1";
+    reference = nlohmann::json::parse(in);
+    ASSERT_EQ(reference["options"], optionsJson(options)) << file;
+    ASSERT_EQ(reference["bodies"].size(), bodies.size()) << file;
+  }
+  nlohmann::json volumes = nlohmann::json::object();
+  double worst = 0.0;
+  for (const NamedVertices& body : bodies) {
+    const FittedBody fit = fitBody(prepareBody(body.vertices, body.name), body.name, options);
+    EXPECT_EQ(validateExact(fit.shape.points(), fit.shape.radius(), body.vertices).violations, 0u)
+        << set << " " << body.name;
+    volumes[body.name] = fit.stats.volume;
+    if (write) continue;
+    ASSERT_TRUE(reference["bodies"].contains(body.name)) << set << " " << body.name;
+    const double expected = reference["bodies"][body.name].get<double>();
+    EXPECT_NEAR(fit.stats.volume, expected, 0.01 * expected) << set << " " << body.name;
+    worst = std::max(worst, std::abs(fit.stats.volume / expected - 1.0));
+  }
+  if (write) {
+    fs::create_directories(file.parent_path());
+    const nlohmann::json out = {{"options", optionsJson(options)}, {"bodies", volumes}};
+    writeFileAtomically(file, out.dump(2) + "\n");
+    std::printf("wrote %s (%zu bodies)\n", file.string().c_str(), bodies.size());
+  } else {
+    std::printf("%s: %zu bodies, largest relative volume change %.2e\n", set.c_str(), bodies.size(),
+                worst);
+  }
+}
+
+TEST(FitRegression, HumanoidMeshes) {
+  std::vector<NamedVertices> bodies;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(sourceDir() / "data" / "humanoid" / "meshes")) {
+    files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) bodies.push_back({f.filename().string(), loadMesh(f).vertices()});
+  checkSet("humanoid", bodies);
+}
+
+TEST(FitRegression, RealRobots) {
+  const fs::path dir = test::robotsDir(sourceDir());
+  for (const std::string& robot : test::robotNames()) {
+    if (!fs::exists(dir / robot / "robot.urdf")) {
+      GTEST_SKIP() << dir / robot << " is absent";
+    }
+    std::vector<NamedVertices> bodies;
+    for (test::RobotBody& b : test::loadRobotBodies(dir / robot, robot)) {
+      bodies.push_back({b.link, std::move(b.vertices)});
+    }
+    checkSet(robot, bodies);
+  }
+}
+
+}  // namespace
+}  // namespace ssch::fit
