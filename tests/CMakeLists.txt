@@ -8,7 +8,6 @@ find_package(NLopt REQUIRED)
 target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL NLopt::nlopt ssch_warnings)
 
 # The real robots' bodies for the fitter's regression test and benchmark (urdfdom, assimp).
-find_package(urdfdom REQUIRED)
 add_library(ssch_fit_test_support STATIC fit_support/robot_bodies.cpp)
 target_include_directories(ssch_fit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ssch_fit_test_support PUBLIC ssch::fit PRIVATE urdfdom::urdfdom_model
