@@ -13,6 +13,12 @@ target_include_directories(ssch_fit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(ssch_fit_test_support PUBLIC ssch::fit PRIVATE urdfdom::urdfdom_model
                                                                       ssch_warnings)
 
+# Test support shared by several tests: running the real tools as child processes, and the
+# ground truth of motion safety (random motions, densely sampled braking motions).
+add_library(ssch_test_support STATIC support/child_process.cpp support/braking_motion.cpp)
+target_include_directories(ssch_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ssch_test_support PUBLIC ssch::core PRIVATE ssch_warnings)
+
 # One test executable per source file beside the concept it tests.
 function(ssch_add_test name)
   add_executable(${name} ${name}.cpp)
@@ -34,7 +40,7 @@ ssch_add_test(intervals_test)
 ssch_add_test(sweep_test)
 ssch_add_test(lanes_test)
 ssch_add_test(checker_containment_test)
-ssch_add_test(checker_test)
+ssch_add_test(checker_test ssch_test_support)
 ssch_add_test(sweep_rounding_exact_test CGAL::CGAL mpfr)
 # The same exact test against core's sweep, GJK and checker compiled without the rounding budget
 # (their objects come first, so the archive's budgeted ones are not linked): it must find
@@ -65,6 +71,29 @@ ssch_add_test(fit_humanoid_test)
 target_compile_definitions(fit_humanoid_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
                                                      SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 add_dependencies(fit_humanoid_test ssch-fit)
+
+# Test support shared by several tests: running the real tools as child processes.
+
+# The hostile-input corpus: every case of bad_inputs/cases.txt through the real tools.
+ssch_add_test(bad_inputs_test ssch_test_support)
+target_compile_definitions(bad_inputs_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
+                                                   SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>"
+                                                   SSCH_INFO_EXE="$<TARGET_FILE:ssch-info>"
+                                                   SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(bad_inputs_test ssch-fit ssch-check ssch-info)
+# The cases are listed from the manifest when the test is built: rebuild when it changes.
+set_source_files_properties(bad_inputs_test.cpp PROPERTIES OBJECT_DEPENDS
+                            ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases.txt)
+
+# Bit-identical outputs of ssch-fit (any --threads) and ssch-check (any run).
+ssch_add_test(determinism_test ssch_test_support)
+target_compile_definitions(determinism_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
+                                                    SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>"
+                                                    SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(determinism_test ssch-fit ssch-check)
+
+add_subdirectory(fuzz)
+add_subdirectory(soak)
 
 if(SSCH_BUILD_BENCH)
   add_subdirectory(bench)

@@ -12,7 +12,7 @@
 
 #include "ssch/model_json.hpp"
 #include "ssch/trajectory.hpp"
-#include "test_random.hpp"
+#include "support/braking_motion.hpp"
 
 // Counts every malloc of this process while `g_counting` is set (operator new uses malloc).
 // AddressSanitizer owns malloc itself, so the count is only taken in normal builds.
@@ -69,27 +69,7 @@ int pairIndex(const Checker& checker, const std::string& a, const std::string& b
   return -1;
 }
 
-// A smooth random motion of every joint, accelerations well below a_max = 20 rad/s^2.
-struct RandomMotion {
-  explicit RandomMotion(const Kinematics& k, std::uint64_t seed) {
-    test::Random random(seed);
-    for (int j = 0; j < k.jointCount(); ++j) {
-      const Joint& joint = *k.frame(k.jointFrame(j)).joint;
-      const double span = joint.upper - joint.lower;
-      centre.push_back(joint.lower + span * random.uniform(0.3, 0.7));
-      amplitude.push_back(span * random.uniform(0.0, 0.25));
-      omega.push_back(random.uniform(0.5, 3.0));
-      phase.push_back(random.uniform(0, 6.28));
-    }
-  }
-  void at(double t, std::vector<double>& q, std::vector<double>& qd) const {
-    for (std::size_t j = 0; j < centre.size(); ++j) {
-      q[j] = centre[j] + amplitude[j] * std::sin(omega[j] * t + phase[j]);
-      qd[j] = amplitude[j] * omega[j] * std::cos(omega[j] * t + phase[j]);
-    }
-  }
-  std::vector<double> centre, amplitude, omega, phase;
-};
+using test::RandomMotion;
 
 TEST(Checker, CountsAndLcaFramesOfTheHumanoid) {
   const Checker checker(humanoid(), paperSettings());
@@ -213,43 +193,6 @@ TEST(Checker, MissingAccelerationIsAClearErrorUnlessDefaulted) {
   EXPECT_NO_THROW(Checker(model, settings));
 }
 
-// The braking motion that cycle k approves: the trajectory runs on for the latency (it is the
-// next cycle that may brake), then every joint decelerates at a_B to standstill. Sampled at 1 ms.
-std::vector<std::vector<double>> brakingMotion(const Trajectory& trajectory, std::size_t k,
-                                               const JointIntervals& intervals) {
-  std::vector<std::vector<double>> samples;
-  const std::size_t next = std::min(k + 1, trajectory.time.size() - 1);
-  const double dt = trajectory.time[next] - trajectory.time[k];
-  const std::size_t joints = trajectory.position[k].size();
-  const int steps = 10;
-  for (int s = 0; s <= steps && dt > 0; ++s) {  // cubic Hermite between the two samples
-    const double u = static_cast<double>(s) / steps;
-    const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
-    const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
-    std::vector<double> q(joints);
-    for (std::size_t j = 0; j < joints; ++j) {
-      q[j] = h00 * trajectory.position[k][j] + h10 * dt * trajectory.velocity[k][j] +
-             h01 * trajectory.position[next][j] + h11 * dt * trajectory.velocity[next][j];
-    }
-    samples.push_back(q);
-  }
-  const std::vector<double>& q1 = trajectory.position[next];
-  const std::vector<double>& v1 = trajectory.velocity[next];
-  double stop = 0.0;
-  for (std::size_t j = 0; j < joints; ++j)
-    stop = std::max(stop, std::abs(v1[j]) / intervals.deceleration(j));
-  for (double tau = 0.001; tau < stop + 0.001; tau += 0.001) {
-    std::vector<double> q(joints);
-    for (std::size_t j = 0; j < joints; ++j) {
-      const double a = intervals.deceleration(j);
-      const double t = std::min(tau, std::abs(v1[j]) / a);
-      q[j] = q1[j] + v1[j] * t - 0.5 * std::copysign(a, v1[j]) * t * t;
-    }
-    samples.push_back(q);
-  }
-  return samples;
-}
-
 // Returns the number of approved cycles.
 int expectNoMissedCollision(const Trajectory& trajectory, double safety, CheckMode mode) {
   CheckerSettings settings = paperSettings();
@@ -263,13 +206,11 @@ int expectNoMissedCollision(const Trajectory& trajectory, double safety, CheckMo
     const CycleResult r = checker.cycle(trajectory.position[k], trajectory.velocity[k], mode);
     if (r.brake) continue;
     ++approved;
-    for (const std::vector<double>& q : brakingMotion(trajectory, k, intervals)) {
-      ++samples;
-      const std::vector<double> d = stateDistances(checker, q);
-      const double min = *std::min_element(d.begin(), d.end());
-      closest = std::min(closest, min);
-      EXPECT_GT(min, safety) << "cycle " << k << " approved a motion that comes within " << min;
-    }
+    const std::vector<std::vector<double>> motion = test::brakingMotion(trajectory, k, intervals);
+    samples += static_cast<int>(motion.size());
+    const double min = test::closestAlong(checker, motion);
+    closest = std::min(closest, min);
+    EXPECT_GT(min, safety) << "cycle " << k << " approved a motion that comes within " << min;
   }
   std::printf("%s, safety %.3f m: approved %d of %zu cycles, %d braking samples, closest %.4f m\n",
               mode == CheckMode::kPlain ? "plain" : "realtime", safety, approved,

@@ -60,6 +60,31 @@ inline CLI::Validator finiteAtLeastZero(bool strictly_positive = false) {
       strictly_positive ? "POSITIVE" : "NONNEGATIVE");
 }
 
+/// "PROGRAM: MESSAGE\n" with every control character of the message escaped (\n, \r, \t, \xHH),
+/// so that an error is always exactly one line, even when it quotes hostile input (a JSON name
+/// with a newline, a binary CSV header).
+inline std::string errorLine(const char* program, const std::string& message) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string line = std::string(program) + ": ";
+  for (const char c : message) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\r') {
+      line += "\\r";
+    } else if (c == '\t') {
+      line += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      line += "\\x";
+      line += kHex[u >> 4];
+      line += kHex[u & 15];
+    } else {
+      line += c;
+    }
+  }
+  return line + "\n";
+}
+
 /// Parses the command line; on a usage error prints one line and returns 2, on --help prints the
 /// help and returns 0; returns -1 when the program should go on.
 inline int parseCommandLine(CLI::App& app, int argc, char** argv, const char* program) {
@@ -68,7 +93,7 @@ inline int parseCommandLine(CLI::App& app, int argc, char** argv, const char* pr
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": " << e.what() << " (see --help)\n";
+    std::cerr << errorLine(program, std::string(e.what()) + " (see --help)");
     return 2;
   }
   return -1;

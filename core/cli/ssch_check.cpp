@@ -313,10 +313,10 @@ int main(int argc, char** argv) {
   try {
     return run(o);
   } catch (const ssch::InputError& e) {
-    std::cerr << "ssch-check: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-check", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "ssch-check: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-check", e.what());
     return 1;
   }
 }

@@ -141,10 +141,10 @@ int main(int argc, char** argv) {
   try {
     return run(model_file, q_text, pair_count, with_body, export_file);
   } catch (const ssch::InputError& e) {
-    std::cerr << "ssch-info: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-info", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "ssch-info: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-info", e.what());
     return 1;
   }
 }

@@ -253,8 +253,10 @@ Model parseModel(const std::string& text, const std::string& source) {
   try {
     root = Json::parse(text);
   } catch (const Json::parse_error& e) {
+    // "[json.exception.parse_error.101] parse error at line L, column C: <problem>"; the problem
+    // may quote the input read so far ("last read: '...'"), which can hold ": " itself.
     std::string what = e.what();
-    const auto colon = what.rfind(": ");
+    const auto colon = what.find(": ");
     throw InputError(source + ": invalid JSON at " + errorPosition(text, e.byte) + ": " +
                      (colon == std::string::npos ? what : what.substr(colon + 2)));
   } catch (const Json::exception& e) {  // e.g. out_of_range for a number beyond double's range

@@ -366,10 +366,10 @@ int main(int argc, char** argv) {
   try {
     return run(s);
   } catch (const ssch::InputError& e) {
-    std::cerr << "ssch-fit: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-fit", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "ssch-fit: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-fit", e.what());
     return 1;
   }
 }

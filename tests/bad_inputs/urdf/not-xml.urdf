@@ -1,0 +1,1 @@
+<robot name="broken"><link name="a"></robot

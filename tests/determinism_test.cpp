@@ -1,0 +1,96 @@
+// Determinism (issue 5, sec. 5): the real tools give bit-identical output files for the same
+// input, across runs and across --threads values.
+//   ssch-fit:   the model JSON of humanoid meshes with --threads 1, 2, 3 and 1 again. The only
+//               wall-clock figure in it, each body's fit.seconds, is masked; every other byte
+//               (points, radii, volumes, statistics) must match.
+//   ssch-check: CYCLES.csv and the pair table of the hands-approach trajectory, two runs each in
+//               realtime and plain mode (no column there is timed: FLOPs are counted). The checker
+//               is single-threaded and has no --threads option.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "support/child_process.hpp"
+
+#if !defined(SSCH_FIT_EXE) || !defined(SSCH_CHECK_EXE)
+#error "SSCH_FIT_EXE and SSCH_CHECK_EXE must name the tools"
+#endif
+
+namespace ssch {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path dataDir() {
+  const char* root = std::getenv("SSCH_SOURCE_DIR");
+  return (root ? fs::path(root) : fs::path(SSCH_SOURCE_DIR_FALLBACK)) / "data" / "humanoid";
+}
+
+class Determinism : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ssch_determinism_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// Runs the tool; returns the bytes of `output` (a file in the test's folder).
+  std::string run(std::vector<std::string> argv, const std::string& output) {
+    const test::ChildResult r = test::runChild(argv, 600.0);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return test::readBytes((dir_ / output).string());
+  }
+
+  fs::path dir_;
+};
+
+std::string withoutSeconds(const std::string& json) {
+  static const std::regex seconds("\"seconds\": [-+.0-9eE]+");
+  return std::regex_replace(json, seconds, "\"seconds\": (masked)");
+}
+
+TEST_F(Determinism, FitterModelIsBitIdenticalForAnyThreadCount) {
+  const fs::path meshes = dataDir() / "meshes";
+  std::vector<std::string> models;
+  for (const char* threads : {"1", "2", "3", "1"}) {
+    const std::string model = withoutSeconds(
+        run({SSCH_FIT_EXE, (meshes / "arm3.stl").string(), (meshes / "hand.obj").string(), "-o",
+             (dir_ / "model.json").string(), "--restarts", "30", "--threads", threads, "--quiet"},
+            "model.json"));
+    ASSERT_NE(model.find("\"seconds\": (masked)"), std::string::npos);
+    models.push_back(model);
+  }
+  EXPECT_GT(models[0].size(), 1000u);
+  for (std::size_t k = 1; k < models.size(); ++k) {
+    EXPECT_EQ(models[k], models[0]) << "run " << k;
+  }
+}
+
+TEST_F(Determinism, CheckerCyclesAreBitIdenticalAcrossRuns) {
+  for (const char* mode : {"realtime", "plain"}) {
+    std::vector<std::string> cycles;
+    std::vector<std::string> pairs;
+    for (int run_index = 0; run_index < 2; ++run_index) {
+      cycles.push_back(run(
+          {SSCH_CHECK_EXE, (dataDir() / "model.json").string(), "--trajectory",
+           (dataDir() / "hands-approach.csv").string(), "--mode", mode, "--out",
+           (dir_ / "cycles.csv").string(), "--pairs-out", (dir_ / "pairs.csv").string(), "--quiet"},
+          "cycles.csv"));
+      pairs.push_back(test::readBytes((dir_ / "pairs.csv").string()));
+    }
+    EXPECT_EQ(cycles[0].rfind("t,brake,min_distance,body_a,body_b,flops\n", 0), 0u);
+    EXPECT_GT(std::count(cycles[0].begin(), cycles[0].end(), '\n'), 500) << mode;
+    EXPECT_EQ(cycles[1], cycles[0]) << mode;
+    EXPECT_GT(pairs[0].size(), 1000u);
+    EXPECT_EQ(pairs[1], pairs[0]) << mode;
+  }
+}
+
+}  // namespace
+}  // namespace ssch
