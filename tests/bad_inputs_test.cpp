@@ -311,7 +311,7 @@ TEST(BadInputCorpus, HasAtLeastFortyFailingCasesOfEachKindNamedInTheIssue) {
   int failing = 0;
   for (const Case& c : cases) failing += c.exit_code == 2;
   EXPECT_GE(failing, 40);
-  for (const char* kind : {"mesh-", "model-", "csv-"}) {
+  for (const char* kind : {"mesh-", "model-", "csv-", "urdf-"}) {
     EXPECT_TRUE(std::any_of(cases.begin(), cases.end(), [&](const Case& c) {
       return c.name.rfind(kind, 0) == 0;
     })) << kind;

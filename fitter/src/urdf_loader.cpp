@@ -396,6 +396,16 @@ UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packag
   if (robot.links.size() != model->links_.size() || robot.joints.size() != model->joints_.size()) {
     throw InputError(source + ": duplicate link or joint names");
   }
+  // urdfdom accepts a link that is the child of two joints (the second joint closes a cycle
+  // below the root); the frame tree walk would then never end.
+  std::map<std::string, std::string> parent_joint;
+  for (const UrdfJoint& joint : robot.joints) {
+    const auto [at, added] = parent_joint.emplace(joint.child, joint.name);
+    if (!added) {
+      throw InputError(source + ": link '" + joint.child + "' is the child of joints '" +
+                       at->second + "' and '" + joint.name + "' (a cycle, or two parents)");
+    }
+  }
   resolveMimics(*model, robot.joints, source);
   return robot;
 }
