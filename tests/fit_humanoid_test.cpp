@@ -1,15 +1,10 @@
 // The committed sample model data/humanoid/model.json is exactly what ssch-fit makes from the
 // URDF and the committed config with the documented command (README, "The sample robot"): the
 // test runs that command and compares the two files byte for byte, except the fit times
-// ("seconds"), which are measurements, and the last bits of the statistics "hull_volume" and
-// "volume_ratio": the hull volume is summed over CGAL's hull faces, whose order follows heap
-// addresses, so it varies by a few ulps from run to run (within 1e-12 relative here). The fitted
-// shapes (points, radii), frames, joints and ignore pairs are compared exactly. Release: ~15 s on
-// 2 cores.
+// ("seconds"), which are measurements. Release: ~15 s on 2 cores.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -39,8 +34,8 @@ std::string slurp(const fs::path& file) {
 }
 
 std::string withoutTimes(const std::string& model) {
-  static const std::regex varying("\"(seconds|hull_volume|volume_ratio)\": [0-9.eE+-]+");
-  return std::regex_replace(model, varying, "\"$1\": 0");
+  static const std::regex varying("\"seconds\": [0-9.eE+-]+");
+  return std::regex_replace(model, varying, "\"seconds\": 0");
 }
 
 TEST(FitHumanoid, CommittedModelIsReproducedFromTheUrdfAndConfig) {
@@ -62,16 +57,6 @@ TEST(FitHumanoid, CommittedModelIsReproducedFromTheUrdfAndConfig) {
   EXPECT_TRUE(withoutTimes(fitted) == withoutTimes(committed))
       << "data/humanoid/model.json is not what ssch-fit makes from the URDF: regenerate it with "
          "the command in README, \"The sample robot\"";
-  const nlohmann::json a = nlohmann::json::parse(fitted);
-  const nlohmann::json b = nlohmann::json::parse(committed);
-  ASSERT_EQ(a.at("bodies").size(), b.at("bodies").size());
-  for (std::size_t i = 0; i < a.at("bodies").size(); ++i) {
-    for (const char* key : {"hull_volume", "volume_ratio"}) {
-      const double x = a["bodies"][i]["fit"][key].get<double>();
-      const double y = b["bodies"][i]["fit"][key].get<double>();
-      EXPECT_NEAR(x, y, 1e-12 * y) << i << " " << key;
-    }
-  }
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "oracle/brute_force_distance.hpp"
@@ -119,6 +121,41 @@ TEST(Volume, MatchesMonteCarloWithinFourSigma) {
     const double estimate = fraction * box;
     const double sigma = box * std::sqrt(fraction * (1 - fraction) / samples);
     EXPECT_NEAR(exact, estimate, 4 * sigma) << "trial " << trial << " n " << n;
+  }
+}
+
+// CGAL's hull lists its faces in an order that follows heap addresses; the measures must not
+// depend on it (the fitter records them, and its output is bit-identical from run to run).
+TEST(Volume, BitIdenticalWhateverTheHeapLooksLike) {
+  test::Random random(2026);
+  for (int trial = 0; trial < 20; ++trial) {
+    // Points on the faces and edges of a box make coplanar facets, which CGAL triangulates
+    // differently from run to run; random points in the box make a hull of triangles only.
+    std::vector<Vec3> points;
+    const int n = random.integer(8, 120);
+    for (int i = 0; i < n; ++i) {
+      Vec3 p = random.inBox(0.5);
+      if (trial % 2 == 0) {
+        p.x() = p.x() < 0 ? -0.5 : 0.5;
+        if (i % 3 == 0) p.y() = p.y() < 0 ? -0.5 : 0.5;
+      }
+      points.push_back(p + Vec3(3, -2, 1));
+    }
+    const SschMeasures first = measure({points, 0.1});
+    std::vector<std::unique_ptr<char[]>> clutter;
+    for (int repeat = 0; repeat < 8; ++repeat) {
+      // Leave holes of random sizes in the heap so the hull's nodes land elsewhere.
+      for (int k = random.integer(1, 64); k > 0; --k) {
+        clutter.push_back(std::make_unique<char[]>(random.integer(8, 600)));
+      }
+      for (std::size_t k = repeat % 3; k < clutter.size(); k += 3) clutter[k].reset();
+      std::vector<Vec3> shuffled = points;
+      std::reverse(shuffled.begin(), shuffled.end());
+      const SschMeasures again = measure({shuffled, 0.1});
+      EXPECT_EQ(again.hull_volume, first.hull_volume) << "trial " << trial;
+      EXPECT_EQ(again.hull_area, first.hull_area) << "trial " << trial;
+      EXPECT_EQ(again.mean_curvature, first.mean_curvature) << "trial " << trial;
+    }
   }
 }
 
