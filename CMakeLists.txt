@@ -34,6 +34,12 @@ find_package(urdfdom REQUIRED)  # Debian's urdfdom 3 ships CMake config files
 # Warnings are errors on the project's own code only; dependencies come in as system headers.
 add_library(ssch_warnings INTERFACE)
 target_compile_options(ssch_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+if(SSCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC documents that the sanitizers make -Wmaybe-uninitialized report false positives; with
+  # GCC 12 they come from inlined system headers (std::regex, CGAL's Epic_converter). The normal
+  # build keeps the warning.
+  target_compile_options(ssch_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(fitter)

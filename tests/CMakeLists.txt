@@ -61,10 +61,6 @@ ssch_add_test(fit_regression_test ssch::fit ssch_fit_test_support)
 target_compile_definitions(fit_regression_test PRIVATE SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 ssch_add_test(fit_loader_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
-# CGAL 5.5's Epic_converter returns a default-constructed Plane_3 that GCC 12 reports as maybe
-# uninitialized once it is inlined into this test in the sanitizer build: a false positive inside
-# a system header.
-target_compile_options(fit_primitive_test PRIVATE -Wno-maybe-uninitialized)
 ssch_add_test(fit_urdf_test ssch::fit)
 ssch_add_test(fit_robots_test ssch::fit urdfdom::urdfdom_model)
 ssch_add_test(fit_cli_test ssch::fit)
