@@ -2,6 +2,7 @@ add_library(ssch_core
   src/ssch.cpp
   src/gjk.cpp
   src/point_distance.cpp
+  src/convex_hull.cpp
   src/volume.cpp
   src/support_mesh.cpp
   src/mesh_export.cpp

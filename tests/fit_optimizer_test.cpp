@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "oracle/brute_force_distance.hpp"
+#include "ssch/convex_hull.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/initial_guess.hpp"
 #include "ssch/fit/line_search.hpp"
@@ -141,7 +142,7 @@ TEST(FitInitialGuess, KeepsTheBestDistinctPicksInOrder) {
   Random random(3);
   std::vector<Vec3> cloud;
   for (int i = 0; i < 60; ++i) cloud.push_back(random.inBox(1.0));
-  const FitObjective objective(extremePoints(cloud));
+  const FitObjective objective(convexHull(cloud).corners);
   InitialGuessOptions options;
   options.points = 3;
   options.restarts = 300;

@@ -14,17 +14,12 @@ namespace ssch::fit {
 struct BodyPoints {
   /// The distinct vertices, sorted lexicographically: what the validation checks.
   std::vector<Vec3> vertices;
-  /// The extreme points of conv(vertices), sorted lexicographically: the p*_j of eq. 33.
+  /// The corners of conv(vertices) (core convex_hull.hpp), sorted lexicographically: the p*_j
+  /// of eq. 33.
   std::vector<Vec3> hull;
   int dimension = 0;         ///< affine dimension of the vertices: 1 segment, 2 polygon, 3 solid
   double hull_volume = 0.0;  ///< volume of conv(vertices) (0 unless dimension 3)
 };
-
-/// Extreme points of conv(points), with exact predicates (CGAL, Epick): for a solid the vertices
-/// of the 3D hull without points inside its faces and edges, for coplanar input the corners of
-/// the 2D hull, for collinear input the two end points, for a single point that point.
-/// Sorted lexicographically, no duplicates.
-std::vector<Vec3> extremePoints(std::span<const Vec3> points);
 
 /// Coordinates beyond this are refused: they are not a robot in metres, and volumes of such
 /// bodies would overflow.
