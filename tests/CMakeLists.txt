@@ -24,6 +24,7 @@ function(ssch_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ssch::core ssch_oracle GTest::gtest_main ssch_warnings
                                         ${ARGN})
+  target_compile_definitions(${name} PRIVATE SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "SSCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -49,7 +50,8 @@ ssch_add_test(sweep_rounding_exact_test CGAL::CGAL mpfr)
 add_executable(sweep_rounding_unbudgeted_test sweep_rounding_exact_test.cpp
                ${PROJECT_SOURCE_DIR}/core/src/sweep.cpp ${PROJECT_SOURCE_DIR}/core/src/gjk.cpp
                ${PROJECT_SOURCE_DIR}/core/src/checker.cpp)
-target_compile_definitions(sweep_rounding_unbudgeted_test PRIVATE SSCH_ROUNDING_BUDGET=0)
+target_compile_definitions(sweep_rounding_unbudgeted_test PRIVATE SSCH_ROUNDING_BUDGET=0
+                           SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sweep_rounding_unbudgeted_test PRIVATE ssch::core ssch_oracle GTest::gtest_main
                                                              ssch_warnings CGAL::CGAL mpfr)
 gtest_discover_tests(sweep_rounding_unbudgeted_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "Unbudgeted."
@@ -59,28 +61,22 @@ ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_nlopt_test ssch::fit)
 ssch_add_test(fit_capsule_test ssch::fit)
 ssch_add_test(fit_regression_test ssch::fit ssch_fit_test_support)
-target_compile_definitions(fit_regression_test PRIVATE SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 ssch_add_test(fit_loader_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)
 ssch_add_test(fit_robots_test ssch::fit urdfdom::urdfdom_model)
 ssch_add_test(fit_cli_test ssch::fit)
-target_compile_definitions(fit_cli_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
-                                                SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(fit_cli_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>")
 add_dependencies(fit_cli_test ssch-fit)
 ssch_add_test(fit_humanoid_test)
-target_compile_definitions(fit_humanoid_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
-                                                     SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(fit_humanoid_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>")
 add_dependencies(fit_humanoid_test ssch-fit)
-
-# Test support shared by several tests: running the real tools as child processes.
 
 # The hostile-input corpus: every case of bad_inputs/cases.txt through the real tools.
 ssch_add_test(bad_inputs_test ssch_test_support)
 target_compile_definitions(bad_inputs_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
                                                    SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>"
-                                                   SSCH_INFO_EXE="$<TARGET_FILE:ssch-info>"
-                                                   SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+                                                   SSCH_INFO_EXE="$<TARGET_FILE:ssch-info>")
 add_dependencies(bad_inputs_test ssch-fit ssch-check ssch-info)
 # The cases are listed from the manifest when the test is built: rebuild when it changes.
 set_source_files_properties(bad_inputs_test.cpp PROPERTIES OBJECT_DEPENDS
@@ -89,8 +85,7 @@ set_source_files_properties(bad_inputs_test.cpp PROPERTIES OBJECT_DEPENDS
 # Bit-identical outputs of ssch-fit (any --threads) and ssch-check (any run).
 ssch_add_test(determinism_test ssch_test_support)
 target_compile_definitions(determinism_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
-                                                    SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>"
-                                                    SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+                                                    SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>")
 add_dependencies(determinism_test ssch-fit ssch-check)
 
 add_subdirectory(fuzz)

@@ -20,6 +20,7 @@
 #include "oracle/exact_distance.hpp"
 #include "ssch/model_json.hpp"
 #include "support/child_process.hpp"
+#include "support/source_dir.hpp"
 #include "test_random.hpp"
 
 #if !defined(SSCH_FIT_EXE) || !defined(SSCH_CHECK_EXE) || !defined(SSCH_INFO_EXE)
@@ -31,13 +32,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path sourceDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return root ? fs::path(root) : fs::path(SSCH_SOURCE_DIR_FALLBACK);
-}
-
 fs::path corpusDir() {
-  return sourceDir() / "tests" / "bad_inputs";
+  return ssch::test::sourceDir() / "tests" / "bad_inputs";
 }
 
 /// One line of cases.txt.
@@ -266,7 +262,7 @@ TEST_P(BadInput, Runs) {
       arg = (corpusDir() / arg.substr(1)).string();
       if (named.empty()) named = arg;
     } else if (arg.rfind("%DATA%", 0) == 0) {
-      arg = (sourceDir() / "data").string() + arg.substr(6);
+      arg = (ssch::test::sourceDir() / "data").string() + arg.substr(6);
     } else if (arg.rfind("%GEN%/", 0) == 0) {
       arg = generated(arg.substr(6), root_ / "gen").string();
     }

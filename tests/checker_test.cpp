@@ -13,6 +13,7 @@
 #include "ssch/model_json.hpp"
 #include "ssch/trajectory.hpp"
 #include "support/braking_motion.hpp"
+#include "support/source_dir.hpp"
 
 // Counts every malloc of this process while `g_counting` is set (operator new uses malloc).
 // AddressSanitizer owns malloc itself, so the count is only taken in normal builds.
@@ -43,8 +44,7 @@ namespace ssch {
 namespace {
 
 std::filesystem::path dataDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return std::filesystem::path(root ? root : ".") / "data" / "humanoid";
+  return ssch::test::sourceDir() / "data" / "humanoid";
 }
 
 const Model& humanoid() {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/child_process.hpp"
+#include "support/source_dir.hpp"
 
 #if !defined(SSCH_FIT_EXE) || !defined(SSCH_CHECK_EXE)
 #error "SSCH_FIT_EXE and SSCH_CHECK_EXE must name the tools"
@@ -27,8 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path dataDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return (root ? fs::path(root) : fs::path(SSCH_SOURCE_DIR_FALLBACK)) / "data" / "humanoid";
+  return ssch::test::sourceDir() / "data" / "humanoid";
 }
 
 class Determinism : public ::testing::Test {

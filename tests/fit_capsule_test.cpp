@@ -16,6 +16,7 @@
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "ssch/fit/validation.hpp"
+#include "support/source_dir.hpp"
 #include "test_random.hpp"
 
 namespace ssch::fit {
@@ -101,9 +102,7 @@ std::vector<std::vector<Vec3>> clouds(int count, std::uint64_t seed) {
 }
 
 std::vector<std::vector<Vec3>> humanoidMeshes() {
-  const char* source = std::getenv("SSCH_SOURCE_DIR");
-  const std::filesystem::path dir =
-      std::filesystem::path(source ? source : ".") / "data" / "humanoid" / "meshes";
+  const std::filesystem::path dir = ssch::test::sourceDir() / "data" / "humanoid" / "meshes";
   std::vector<std::vector<Vec3>> out;
   for (const char* name : {"arm3.stl", "hand.obj", "head.obj", "torso1.stl"}) {
     if (std::filesystem::exists(dir / name)) out.push_back(loadMesh(dir / name).vertices());

@@ -18,6 +18,7 @@
 #include "ssch/fit/validation.hpp"
 #include "ssch/model_json.hpp"
 #include "ssch/volume.hpp"
+#include "support/source_dir.hpp"
 
 #ifndef SSCH_FIT_EXE
 #error "SSCH_FIT_EXE must name the ssch-fit executable"
@@ -27,11 +28,6 @@ namespace ssch {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path sourceDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return root ? fs::path(root) : fs::path(SSCH_SOURCE_DIR_FALLBACK);
-}
 
 /// The path in single quotes, for the shell (built by appending: GCC 12 reports a false
 /// -Wrestrict on "'" + std::string).
@@ -93,7 +89,7 @@ class FitCli : public ::testing::Test {
 };
 
 TEST_F(FitCli, FitsHumanoidMeshesIntoAValidModel) {
-  const fs::path meshes = sourceDir() / "data/humanoid/meshes";
+  const fs::path meshes = ssch::test::sourceDir() / "data/humanoid/meshes";
   const fs::path model_file = dir_ / "model.json";
   const fs::path mesh_dir = dir_ / "fitted";
   const RunResult r =
@@ -131,7 +127,7 @@ TEST_F(FitCli, FitsHumanoidMeshesIntoAValidModel) {
 }
 
 TEST_F(FitCli, BadInputsExitWithCodeTwoAndWriteNothing) {
-  const fs::path good = sourceDir() / "data/humanoid/meshes/hand.obj";
+  const fs::path good = ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj";
   const std::string ascii_nan =
       "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
       "vertex NaN 1 0\nendloop\nendfacet\nendsolid t\n";

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/source_dir.hpp"
+
 #ifndef SSCH_FIT_EXE
 #error "SSCH_FIT_EXE must name the ssch-fit executable"
 #endif
@@ -20,11 +22,6 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path sourceDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return root ? fs::path(root) : fs::path(SSCH_SOURCE_DIR_FALLBACK);
-}
 
 std::string slurp(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -39,7 +36,7 @@ std::string withoutTimes(const std::string& model) {
 }
 
 TEST(FitHumanoid, CommittedModelIsReproducedFromTheUrdfAndConfig) {
-  const fs::path data = sourceDir() / "data/humanoid";
+  const fs::path data = ssch::test::sourceDir() / "data/humanoid";
   const fs::path out =
       fs::temp_directory_path() / ("ssch_fit_humanoid_test_" + std::to_string(::getpid()));
   fs::create_directories(out);

@@ -24,16 +24,12 @@
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "ssch/fit/validation.hpp"
+#include "support/source_dir.hpp"
 
 namespace ssch::fit {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path sourceDir() {
-  const char* source = std::getenv("SSCH_SOURCE_DIR");
-  return source ? fs::path(source) : fs::path(SSCH_SOURCE_DIR_FALLBACK);
-}
 
 struct NamedVertices {
   std::string name;
@@ -60,7 +56,7 @@ nlohmann::json optionsJson(const FitOptions& o) {
 
 void checkSet(const std::string& set, const std::vector<NamedVertices>& bodies) {
   ASSERT_FALSE(bodies.empty()) << set;
-  const fs::path file = sourceDir() / "data" / "reference" / (set + ".json");
+  const fs::path file = ssch::test::sourceDir() / "data" / "reference" / (set + ".json");
   const FitOptions options = referenceOptions();
   const bool write = std::getenv("SSCH_WRITE_REFERENCE") != nullptr;
   nlohmann::json reference;
@@ -98,7 +94,8 @@ void checkSet(const std::string& set, const std::vector<NamedVertices>& bodies) 
 TEST(FitRegression, HumanoidMeshes) {
   std::vector<NamedVertices> bodies;
   std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(sourceDir() / "data" / "humanoid" / "meshes")) {
+  for (const auto& entry :
+       fs::directory_iterator(ssch::test::sourceDir() / "data" / "humanoid" / "meshes")) {
     files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
@@ -107,7 +104,7 @@ TEST(FitRegression, HumanoidMeshes) {
 }
 
 TEST(FitRegression, RealRobots) {
-  const fs::path dir = test::robotsDir(sourceDir());
+  const fs::path dir = test::robotsDir(ssch::test::sourceDir());
   for (const std::string& robot : test::robotNames()) {
     if (!fs::exists(dir / robot / "robot.urdf")) {
       GTEST_SKIP() << dir / robot << " is absent";

@@ -19,6 +19,7 @@
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/kinematics.hpp"
+#include "support/source_dir.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -26,8 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path robotsDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return fs::path(root != nullptr ? root : ".") / ".." / "shared" / "robots";
+  return ssch::test::sourceDir() / ".." / "shared" / "robots";
 }
 
 struct Box {
@@ -104,7 +104,9 @@ struct Expected {
   double max_extent;
 };
 
-void PrintTo(const Expected& e, std::ostream* out) { *out << e.robot; }
+void PrintTo(const Expected& e, std::ostream* out) {
+  *out << e.robot;
+}
 
 class FitRobots : public ::testing::TestWithParam<Expected> {};
 

@@ -38,14 +38,14 @@
 #include <vector>
 
 #include "ssch/model_json.hpp"
+#include "support/source_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path humanoidDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return fs::path(root != nullptr ? root : ".") / "data" / "humanoid";
+  return ssch::test::sourceDir() / "data" / "humanoid";
 }
 
 std::string readText(const fs::path& file) {

@@ -57,6 +57,7 @@
 #include "ssch/rounding.hpp"
 #include "ssch/sweep.hpp"
 #include "ssch/trajectory.hpp"
+#include "support/source_dir.hpp"
 #include "test_random.hpp"
 
 namespace ssch {
@@ -690,8 +691,7 @@ TEST(SweepRoundingExact, NearTouchingSweepsAreExactSupersetsAndBoundsHold) {
 // The points must not change at all: the budget only ever enlarges radii.
 TEST(SweepRoundingExact, BudgetCostOnTheSampleHumanoid) {
   if (!rounding::kOn) GTEST_SKIP() << "built without the budget";
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  const std::filesystem::path data = std::filesystem::path(root ? root : ".") / "data/humanoid";
+  const std::filesystem::path data = ssch::test::sourceDir() / "data/humanoid";
   if (!std::filesystem::exists(data / "model.json")) GTEST_SKIP() << "no " << data;
   CheckerSettings settings;
   settings.intervals.latency = 0.01;
