@@ -20,16 +20,12 @@
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/kinematics.hpp"
+#include "support/source_dir.hpp"
 
 namespace ssch::fit {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path sourceDir() {
-  const char* root = std::getenv("SSCH_SOURCE_DIR");
-  return fs::path(root != nullptr ? root : ".");
-}
 
 Pose pose(const Vec3& xyz, const Vec3& rpy) {
   Pose out = Pose::Identity();
@@ -245,7 +241,7 @@ TEST_F(FitUrdf, JointSettingsAndDefaultSweeps) {
 }
 
 TEST_F(FitUrdf, HumanoidDefaultSweepsAndCommittedConfig) {
-  const UrdfRobot robot = loadUrdf(sourceDir() / "data/humanoid/humanoid.urdf");
+  const UrdfRobot robot = loadUrdf(ssch::test::sourceDir() / "data/humanoid/humanoid.urdf");
   RobotInput input = robotInput(robot, {});
   EXPECT_EQ(input.model.frames.size(), 21u);
   EXPECT_EQ(input.bodies.size(), 26u);
@@ -257,7 +253,7 @@ TEST_F(FitUrdf, HumanoidDefaultSweepsAndCommittedConfig) {
     const bool distal = f.name.find("Arm") != std::string::npos && f.name.back() >= '3';
     EXPECT_EQ(toString(f.joint->sweep), distal ? "circ1" : "circ2") << f.name;
   }
-  const FitConfig config = readFitConfig(sourceDir() / "data/humanoid/fit-config.json");
+  const FitConfig config = readFitConfig(ssch::test::sourceDir() / "data/humanoid/fit-config.json");
   applyJointSettings(input.model, config, robot.source);
   for (const Frame& f : input.model.frames) {
     if (f.joint && f.name.rfind("torso", 0) == 0) {
@@ -300,7 +296,12 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
       {"cycle",
        robot(ab + joint(R"(type="fixed")", "") +
              R"(<joint name="k" type="fixed"><parent link="b"/><child link="a"/></joint>)"),
-       "not a valid URDF"},
+       "the joints form a cycle through link 'a' (no root link)"},
+      {"cycle_beside_a_tree",
+       robot(ab + joint(R"(type="fixed")", "") + R"(<link name="c"/><link name="d"/>)" +
+             R"(<joint name="k" type="fixed"><parent link="c"/><child link="d"/></joint>)" +
+             R"(<joint name="l" type="fixed"><parent link="d"/><child link="c"/></joint>)"),
+       "the joints form a cycle through link 'c' (no root link)"},
       {"missing_parent",
        robot(link_a + R"(<joint name="j" type="fixed"><parent link="ghost"/><child link="a"/>)"
                       R"(</joint>)"),

@@ -67,20 +67,70 @@ std::string readText(const std::filesystem::path& file, const std::string& sourc
   return text;
 }
 
-/// Link and joint names in document order (urdfdom's maps are sorted by name).
-void documentOrder(const std::string& text, std::vector<std::string>& links,
-                   std::vector<std::string>& joints) {
+/// What the loader reads from the XML itself: link and joint names in document order (urdfdom's
+/// maps are sorted by name) and each joint's parent and child link.
+struct Outline {
+  struct Joint {
+    std::string name, parent, child;
+  };
+  std::vector<std::string> links;
+  std::vector<Joint> joints;
+};
+
+std::string childLink(const TiXmlElement& joint, const char* tag) {
+  const TiXmlElement* element = joint.FirstChildElement(tag);
+  const char* link = element == nullptr ? nullptr : element->Attribute("link");
+  return link == nullptr ? std::string() : std::string(link);
+}
+
+/// Malformed XML gives an empty outline; urdfdom then says what is wrong with it.
+Outline readOutline(const std::string& text) {
+  Outline outline;
   TiXmlDocument document;
   document.Parse(text.c_str());
   const TiXmlElement* robot = document.FirstChildElement("robot");
-  if (robot == nullptr) return;  // urdfdom has accepted it, so this does not happen
+  if (robot == nullptr) return outline;
   for (const TiXmlElement* e = robot->FirstChildElement(); e != nullptr;
        e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (name == nullptr) continue;
     const std::string tag = e->Value();
-    if (tag == "link") links.emplace_back(name);
-    if (tag == "joint") joints.emplace_back(name);
+    if (tag == "link") outline.links.emplace_back(name);
+    if (tag == "joint") {
+      outline.joints.push_back({name, childLink(*e, "parent"), childLink(*e, "child")});
+    }
+  }
+  return outline;
+}
+
+/// Refuses a link with two parent joints and a cycle of joints before urdfdom parses: urdfdom 3
+/// accepts the first (the frame walk would then never end) and, on the second, gives up with the
+/// cycle's links owning each other, so it leaks them. Linear in the number of links: each walk
+/// towards the root stops at a link an earlier walk has cleared.
+void checkJointTree(const Outline& outline, const std::string& source) {
+  std::map<std::string, const Outline::Joint*> parent_joint;
+  for (const Outline::Joint& joint : outline.joints) {
+    if (joint.child.empty()) continue;  // urdfdom names the joint
+    const auto [at, added] = parent_joint.emplace(joint.child, &joint);
+    if (!added) {
+      throw InputError(source + ": link '" + joint.child + "' is the child of joints '" +
+                       at->second->name + "' and '" + joint.name + "' (a cycle, or two parents)");
+    }
+  }
+  std::map<std::string, std::size_t> walk_of;  // the walk that first reached a link
+  for (std::size_t walk = 0; walk < outline.links.size(); ++walk) {
+    std::string link = outline.links[walk];
+    while (true) {
+      const auto [at, added] = walk_of.emplace(link, walk);
+      if (!added) {
+        if (at->second != walk) break;  // cleared by an earlier walk
+        throw InputError(source + ": the joints form a cycle through link '" + link +
+                         "' (no root link)");
+      }
+      const auto up = parent_joint.find(link);
+      if (up == parent_joint.end()) break;  // a root, or a parent urdfdom will report
+      link = up->second->parent;
+    }
   }
 }
 
@@ -349,6 +399,8 @@ std::pair<std::string, std::filesystem::path> parsePackagePath(const std::string
 UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packages) {
   const std::string source = file.string();
   const std::string text = readText(file, source);
+  const Outline outline = readOutline(text);
+  checkJointTree(outline, source);
   urdf::ModelInterfaceSharedPtr model;
   {
     const CapturedLog log;
@@ -368,12 +420,9 @@ UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packag
   robot.name = model->getName();
   robot.source = source;
   robot.root = model->getRoot()->name;
-  std::vector<std::string> link_order;
-  std::vector<std::string> joint_order;
-  documentOrder(text, link_order, joint_order);
   const std::filesystem::path dir = file.parent_path();
 
-  for (const std::string& name : link_order) {
+  for (const std::string& name : outline.links) {
     const urdf::LinkConstSharedPtr link = model->getLink(name);
     if (!link) continue;
     const std::string where = source + ": link '" + name + "'";
@@ -389,22 +438,12 @@ UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packag
     }
     robot.links.push_back(std::move(out));
   }
-  for (const std::string& name : joint_order) {
-    const urdf::JointConstSharedPtr joint = model->getJoint(name);
+  for (const Outline::Joint& entry : outline.joints) {
+    const urdf::JointConstSharedPtr joint = model->getJoint(entry.name);
     if (joint) robot.joints.push_back(toJoint(*joint, source));
   }
   if (robot.links.size() != model->links_.size() || robot.joints.size() != model->joints_.size()) {
     throw InputError(source + ": duplicate link or joint names");
-  }
-  // urdfdom accepts a link that is the child of two joints (the second joint closes a cycle
-  // below the root); the frame tree walk would then never end.
-  std::map<std::string, std::string> parent_joint;
-  for (const UrdfJoint& joint : robot.joints) {
-    const auto [at, added] = parent_joint.emplace(joint.child, joint.name);
-    if (!added) {
-      throw InputError(source + ": link '" + joint.child + "' is the child of joints '" +
-                       at->second + "' and '" + joint.name + "' (a cycle, or two parents)");
-    }
   }
   resolveMimics(*model, robot.joints, source);
   return robot;
