@@ -159,5 +159,64 @@ TEST(Volume, BitIdenticalWhateverTheHeapLooksLike) {
   }
 }
 
+// Points that are collinear or coplanar but for the rounding of their coordinates make solids a
+// few ulps thick, whose facet normals are cross products of nearly parallel edges. The true
+// volume lies between the SSCHs of the ideal segment or polygon with the radius shrunk and grown
+// by the thickness w (each set lies within w of the other), both closed forms; w is ~1e-16 of
+// the size, so the sandwich is tight.
+TEST(Volume, NearlyDegenerateSolidsLieBetweenClosedForms) {
+  test::Random random(4711);
+  int solids = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double size = std::pow(10.0, random.uniform(-3, 3));
+    const Vec3 origin = size * random.inBox(5.0);
+    const double r = size * random.uniform(0.01, 0.3);
+    std::vector<Vec3> points;
+    double lower = 0.0;
+    double upper = 0.0;
+    double w = 0.0;  // the largest distance of a rounded point from the ideal set
+    if (trial % 2 == 0) {
+      // A needle: points on a segment of length `size` along a random direction.
+      const Vec3 u = random.onSphere();
+      for (int i = 0, n = random.integer(4, 9); i < n; ++i) {
+        const double t = i < 2 ? i : random.unit();
+        points.push_back(origin + t * size * u);
+        w = std::max(w, (points.back() - origin).cross(u).norm());
+      }
+      const auto capsule = [&](double radius) {
+        return kPi * radius * radius * size + 4.0 / 3.0 * kPi * radius * radius * radius;
+      };
+      lower = capsule(r - w);
+      upper = capsule(r + w);
+    } else {
+      // A slab: a regular polygon of `size` in a random plane.
+      const Vec3 u = random.onSphere();
+      const Vec3 v = u.unitOrthogonal();
+      const int n = random.integer(3, 9);
+      const double phase = random.uniform(0, 2 * kPi);
+      for (int i = 0; i < n; ++i) {
+        const double a = phase + 2 * kPi * i / n;
+        const Vec3 ideal = size * (std::cos(a) * u + std::sin(a) * v);
+        points.push_back(origin + ideal);
+        w = std::max(w, std::abs((points.back() - origin).dot(u.cross(v))));
+      }
+      const double area = 0.5 * n * size * size * std::sin(2 * kPi / n);
+      const double perimeter = 2 * n * size * std::sin(kPi / n);
+      const auto slab = [&](double radius) {
+        return 2 * area * radius + 0.5 * kPi * perimeter * radius * radius +
+               4.0 / 3.0 * kPi * radius * radius * radius;
+      };
+      lower = slab(r - w);
+      upper = slab(r + w);
+    }
+    const SschMeasures m = measure({points, r});
+    if (m.dimension == 3) ++solids;
+    // 1e-12 relative covers the double evaluation of the closed forms and of u, v.
+    EXPECT_GE(m.volume, lower * (1 - 1e-12)) << "trial " << trial << " dimension " << m.dimension;
+    EXPECT_LE(m.volume, upper * (1 + 1e-12)) << "trial " << trial << " dimension " << m.dimension;
+  }
+  EXPECT_GT(solids, 100);  // rounding makes most of them solids, which is the case under test
+}
+
 }  // namespace
 }  // namespace ssch

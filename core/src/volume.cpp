@@ -10,6 +10,52 @@
 namespace ssch {
 namespace {
 
+// An unevaluated sum hi + lo, for the accurate cross product below.
+struct TwoDouble {
+  double hi;
+  double lo;
+};
+
+// a + b exactly (Knuth's TwoSum).
+TwoDouble exactSum(double a, double b) {
+  const double sum = a + b;
+  const double b_part = sum - a;
+  return {sum, (a - (sum - b_part)) + (b - b_part)};
+}
+
+// x y to about 2^-106 |x| |y|: the leading product is exact with fma, the cross terms are small.
+TwoDouble product(TwoDouble x, TwoDouble y) {
+  const double leading = x.hi * y.hi;
+  return {leading, std::fma(x.hi, y.hi, -leading) + (x.hi * y.lo + x.lo * y.hi)};
+}
+
+double difference(TwoDouble x, TwoDouble y) {
+  const TwoDouble leading = exactSum(x.hi, -y.hi);
+  return leading.hi + (leading.lo + (x.lo - y.lo));
+}
+
+// (b - a) x (c - a) with a relative error of a few ulps. On a solid that is flat or thin only by
+// the rounding of its coordinates, the edges of its small facets are parallel to within 1e-16,
+// and a cross product in doubles is then mostly rounding error: the dihedral angles, and with
+// them M, came out 10% and more too large on needles a few ulps thick (volume_test). Here the
+// edges are exact pairs and the products exact to 2^-106 |b - a| |c - a|, far below what is
+// left after the cancellation.
+Vec3 accurateCross(const Vec3& a, const Vec3& b, const Vec3& c) {
+  TwoDouble u[3];
+  TwoDouble v[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = exactSum(b[k], -a[k]);
+    v[k] = exactSum(c[k], -a[k]);
+  }
+  Vec3 out;
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3;
+    const int j = (k + 2) % 3;
+    out[k] = difference(product(u[i], v[j]), product(u[j], v[i]));
+  }
+  return out;
+}
+
 // V, S, M of conv P; see volume.hpp for the lower-dimensional conventions.
 struct HullMeasures {
   double volume = 0.0;
@@ -42,15 +88,17 @@ HullMeasures solidMeasures(const ConvexHull& hull) {
   centre /= static_cast<double>(hull.corners.size());
 
   HullMeasures m;
-  // Twice the vector area of each facet, by a fan from its first corner (relative to the centre,
-  // which keeps the cross products accurate); one normal per facet for all its edges.
+  // Twice the vector area of each facet, by a fan from its first corner; one normal per facet
+  // for all its edges. The fan's triangles all face the same way, so their sum does not cancel.
   std::vector<Vec3> normal(hull.facets.size(), Vec3::Zero());
   for (std::size_t f = 0; f < hull.facets.size(); ++f) {
     const std::vector<int>& c = hull.facets[f].corners;
-    const Vec3 p0 = hull.corners[c[0]] - centre;
+    const Vec3& first = hull.corners[c[0]];
     for (std::size_t i = 1; i + 1 < c.size(); ++i) {
-      normal[f] += (hull.corners[c[i]] - centre - p0).cross(hull.corners[c[i + 1]] - centre - p0);
+      normal[f] += accurateCross(first, hull.corners[c[i]], hull.corners[c[i + 1]]);
     }
+    // Relative to the centre, the volume's cone heights are accurate.
+    const Vec3 p0 = first - centre;
     m.area += 0.5 * normal[f].norm();
     m.volume += p0.dot(normal[f]) / 6.0;
   }
