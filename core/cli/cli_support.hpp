@@ -99,4 +99,19 @@ inline int parseCommandLine(CLI::App& app, int argc, char** argv, const char* pr
   return -1;
 }
 
+/// Runs the tool's work and maps what escapes it to one line on stderr and the exit code: bad
+/// input (InputError) is 2, anything else 1 (a failure that is not the input's fault).
+template <class Work>
+int exitCodeOf(const char* program, Work&& work) {
+  try {
+    return work();
+  } catch (const InputError& e) {
+    std::cerr << errorLine(program, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << errorLine(program, e.what());
+    return 1;
+  }
+}
+
 }  // namespace ssch::cli

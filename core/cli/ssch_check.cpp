@@ -310,13 +310,5 @@ int main(int argc, char** argv) {
     std::cerr << "ssch-check: give the state with --q (and --qd) or a --trajectory CSV\n";
     return 2;
   }
-  try {
-    return run(o);
-  } catch (const ssch::InputError& e) {
-    std::cerr << ssch::cli::errorLine("ssch-check", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << ssch::cli::errorLine("ssch-check", e.what());
-    return 1;
-  }
+  return ssch::cli::exitCodeOf("ssch-check", [&] { return run(o); });
 }

@@ -138,13 +138,6 @@ int main(int argc, char** argv) {
   if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-info"); code >= 0) {
     return code;
   }
-  try {
-    return run(model_file, q_text, pair_count, with_body, export_file);
-  } catch (const ssch::InputError& e) {
-    std::cerr << ssch::cli::errorLine("ssch-info", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << ssch::cli::errorLine("ssch-info", e.what());
-    return 1;
-  }
+  return ssch::cli::exitCodeOf(
+      "ssch-info", [&] { return run(model_file, q_text, pair_count, with_body, export_file); });
 }

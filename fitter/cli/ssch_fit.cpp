@@ -229,7 +229,7 @@ int run(const Settings& settings) {
     plan.points.push_back(fit::prepareBody(body.vertices, context));
   }
   for (const std::string& warning : plan.warnings) {
-    std::cerr << "ssch-fit: warning: " << warning << "\n";
+    std::cerr << cli::errorLine("ssch-fit", "warning: " + warning);
   }
 
   ProgressBar bar(!settings.quiet && isatty(STDERR_FILENO));
@@ -358,18 +358,10 @@ int main(int argc, char** argv) {
   try {
     ssch::fit::applyPointsSpec(points, s.fit);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "ssch-fit: " << e.what() << "\n";
+    std::cerr << ssch::cli::errorLine("ssch-fit", e.what());
     return 2;
   }
   if (volume == "support-grid") s.fit.volume = ssch::fit::VolumeMode::kSupportGrid;
   if (gradient == "numeric") s.fit.slp.derivatives = ssch::fit::Derivatives::kNumeric;
-  try {
-    return run(s);
-  } catch (const ssch::InputError& e) {
-    std::cerr << ssch::cli::errorLine("ssch-fit", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << ssch::cli::errorLine("ssch-fit", e.what());
-    return 1;
-  }
+  return ssch::cli::exitCodeOf("ssch-fit", [&] { return run(s); });
 }
