@@ -229,34 +229,32 @@ ContainmentCertificate certifyContainment(const MappedPoints& points, std::size_
   result.budget = r_out - r_in;
   const PointEnclosure& x = points.point(i);
   result.distance = approxDistance(x, hull, index, weight);
-  bool filtered = false;
-  {
-    const Guard guard;
-    filtered = filterCheck(x, hull, index, weight, r_out, r_in);
-  }
-  if (filtered) {
-    result.stage = CertificateStage::kFilter;
-    return result;
-  }
-  if (exactCheck(points, i, hull, index, weight, r_out, r_in)) {
-    result.stage = CertificateStage::kExact;
-    return result;
-  }
+  // A witness (hull corners and weights) proves containment by the interval filter or, when that
+  // is inconclusive, exactly.
+  const auto proves = [&](std::span<const std::uint32_t> corners, std::span<const double> weights,
+                          CertificateStage by_filter, CertificateStage by_exact) {
+    bool filtered = false;
+    {
+      const Guard guard;
+      filtered = filterCheck(x, hull, corners, weights, r_out, r_in);
+    }
+    if (filtered) {
+      result.stage = by_filter;
+      return true;
+    }
+    if (exactCheck(points, i, hull, corners, weights, r_out, r_in)) {
+      result.stage = by_exact;
+      return true;
+    }
+    return false;
+  };
+  if (proves(index, weight, CertificateStage::kFilter, CertificateStage::kExact)) return result;
   // Second, independent witness: the long double simplex search.
   const std::vector<double> witness = simplexSearchWeights(hull, x.approx, index, 8);
   std::vector<std::uint32_t> all(hull.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint32_t>(k);
   result.distance = std::min(result.distance, approxDistance(x, hull, all, witness));
-  {
-    const Guard guard;
-    filtered = filterCheck(x, hull, all, witness, r_out, r_in);
-  }
-  if (filtered) {
-    result.stage = CertificateStage::kWitnessFilter;
-    return result;
-  }
-  if (exactCheck(points, i, hull, all, witness, r_out, r_in)) {
-    result.stage = CertificateStage::kWitnessExact;
+  if (proves(all, witness, CertificateStage::kWitnessFilter, CertificateStage::kWitnessExact)) {
     return result;
   }
   // Last resort: the exact distance of the double approximation x, plus |x - X| <= error:
