@@ -369,15 +369,25 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
 }
 
 TEST(FitConfigTest, ParsesAndRefusesWithOneLineErrors) {
-  const FitConfig config = parseFitConfig(
-      R"({"bodies": {"hand": {"points": 8}}, "joints": {"j1": {"sweep": "circS:3"}}})", "c.json");
-  EXPECT_EQ(config.points.at("hand"), 8);
+  const FitConfig config =
+      parseFitConfig(R"({"bodies": {"hand": {"points": 8}, "head": {"points": "auto:0.03"}},)"
+                     R"( "joints": {"j1": {"sweep": "circS:3"}}})",
+                     "c.json");
+  EXPECT_EQ(config.points.at("hand"), "8");
+  FitOptions head;
+  applyPointsSpec(config.points.at("head"), head);
+  EXPECT_TRUE(head.points_auto);
+  EXPECT_EQ(head.points_tolerance, 0.03);
   EXPECT_EQ(toString(*config.joints.at("j1").sweep), "circS:3");
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"[1]", "c.json: /: expected an object"},
       {R"({"body": {}})", "c.json: /body: unknown field"},
       {R"({"bodies": {"a": {"points": 0}}})", "c.json: /bodies/a/points: expected an integer in"},
       {R"({"bodies": {"a": {"points": 2.5}}})", "c.json: /bodies/a/points: expected an integer"},
+      {R"({"bodies": {"a": {"points": "4"}}})", "c.json: /bodies/a/points: expected an integer"},
+      {R"({"bodies": {"a": {"points": "auto:2"}}})",
+       "c.json: /bodies/a/points: expected an integer in 1..16, \"auto\" or \"auto:TOL\", got "
+       "'auto:2'"},
       {R"({"joints": {"j": {"sweep": "circ9"}}})", "c.json: /joints/j/sweep: expected circ1"},
       {R"({"joints": {"j": {"acceleration": -1}}})",
        "c.json: /joints/j/acceleration: expected a positive number"},
@@ -393,7 +403,7 @@ TEST(FitConfigTest, ParsesAndRefusesWithOneLineErrors) {
     }
   }
   try {
-    checkNames(config, {"hand"}, {"j2"});
+    checkNames(config, {"hand", "head"}, {"j2"});
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "c.json: /joints/j1: no joint 'j1' in the model");

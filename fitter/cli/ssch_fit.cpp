@@ -244,8 +244,7 @@ int run(const Settings& settings) {
     };
     fit::FitOptions options = settings.fit;
     if (auto it = config.points.find(input.name); it != config.points.end()) {
-      options.points = it->second;
-      options.points_auto = false;  // a per-body n overrides --points auto too
+      fit::applyPointsSpec(it->second, options);  // checked when the config was read
     }
     bodies.push_back({input.name, fit::fitBody(plan.points[i], input.source, options, progress)});
   }

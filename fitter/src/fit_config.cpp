@@ -74,11 +74,24 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source) {
       const std::string path = "/bodies/" + escape(name);
       object(entry, source, path, {"points"});
       if (const auto points = entry.find("points"); points != entry.end()) {
-        if (!points->is_number_integer() || points->get<long long>() < 1 ||
-            points->get<long long>() > kMaxPoints) {
-          fail(source, path + "/points", "expected an integer in 1.." + std::to_string(kMaxPoints));
+        const std::string expected = "expected an integer in 1.." + std::to_string(kMaxPoints) +
+                                     ", \"auto\" or \"auto:TOL\"";
+        std::string spec;
+        if (points->is_number_integer()) {
+          spec = std::to_string(points->get<long long>());
+        } else if (points->is_string()) {
+          spec = points->get<std::string>();
+          if (spec.rfind("auto", 0) != 0) fail(source, path + "/points", expected);
+        } else {
+          fail(source, path + "/points", expected);
         }
-        config.points[name] = points->get<int>();
+        try {
+          FitOptions check;
+          applyPointsSpec(spec, check);
+        } catch (const std::invalid_argument&) {
+          fail(source, path + "/points", expected + ", got '" + spec + "'");
+        }
+        config.points[name] = spec;
       }
     }
   }

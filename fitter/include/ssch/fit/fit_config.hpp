@@ -1,14 +1,14 @@
 // The optional per-body and per-joint settings of ssch-fit (--config FILE.json):
 //
-//   {"bodies": {"lHand": {"points": 8}},
+//   {"bodies": {"lHand": {"points": 8}, "head": {"points": "auto:0.03"}},
 //    "joints": {"torso0": {"sweep": "circ1", "acceleration": 20, "deceleration": 20,
 //                          "uncertainty": 0.0, "velocity": 1.5}}}
 //
-// `points` overrides --points for that body; the joint fields override what the URDF and the
-// command line give (velocity only matters for a joint whose URDF has no velocity limit).
-// Names must exist in the model (checked with checkNames once the bodies are known), unknown
-// fields are refused too: a typo must not silently leave a setting out. Errors are one line:
-// "FILE: /json/pointer: problem".
+// `points` overrides --points for that body (N, "auto" or "auto:TOL", as --points); the joint
+// fields override what the URDF and the command line give (velocity only matters for a joint whose
+// URDF has no velocity limit). Names must exist in the model (checked with checkNames once the
+// bodies are known), unknown fields are refused too: a typo must not silently leave a setting out.
+// Errors are one line: "FILE: /json/pointer: problem".
 #pragma once
 
 #include <filesystem>
@@ -30,8 +30,9 @@ struct JointSettings {
 };
 
 struct FitConfig {
-  std::string source;                 ///< the file, for messages
-  std::map<std::string, int> points;  ///< body -> n
+  std::string source;  ///< the file, for messages
+  /// body -> its --points spec ("8", "auto", "auto:0.03"), checked when parsed (applyPointsSpec)
+  std::map<std::string, std::string> points;
   std::map<std::string, JointSettings> joints;
 };
 
