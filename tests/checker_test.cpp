@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "ssch/model_json.hpp"
 #include "ssch/trajectory.hpp"
@@ -130,6 +132,60 @@ TEST(Checker, RealtimeBoundNeverExceedsThePlainDistance) {
       }
     }
   }
+}
+
+// hands-approach.csv moves 6 of the 19 joints and rests at both ends, so most swept volumes and
+// many pairs keep their inputs from cycle to cycle: the checker then keeps them instead of
+// recomputing them. Oracles: a fresh checker, which sweeps everything, at the same state (its
+// volumes must match bit for bit), eq. 30 recomputed from two consecutive cycles' points, and
+// the plain algorithm's bounds.
+TEST(Checker, KeptSweepsAndStatesOnAPartlyStaticMotion) {
+  Checker realtime(humanoid(), paperSettings());
+  Checker plain(humanoid(), paperSettings());
+  const Trajectory trajectory =
+      readTrajectory(dataDir() / "hands-approach.csv", realtime.kinematics());
+  const std::size_t volumes = realtime.sweptVolumes().size();
+  std::vector<std::vector<Vec3>> previous(volumes);
+  std::vector<double> previous_radius(volumes);
+  int fresh_checks = 0;
+  for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
+    const auto& q = trajectory.position[i];
+    const auto& qd = trajectory.velocity[i];
+    realtime.cycle(q, qd, CheckMode::kRealtime);
+    plain.cycle(q, qd, CheckMode::kPlain);
+    for (std::size_t k = 0; k < realtime.pairs().size(); ++k) {
+      const int p = static_cast<int>(k);
+      ASSERT_LE(realtime.bound(p), plain.bound(p) * (1 + 1e-12) + 1e-12)
+          << "cycle " << i << " pair " << k;
+    }
+    for (std::size_t v = 0; v < volumes; ++v) {
+      const SweptVolume& volume = realtime.sweptVolumes()[v];
+      const SschView now = realtime.sweptVolume(static_cast<int>(v));
+      if (i > 0 && volume.used) {  // eq. 30: Delta >= max |p - p'| + r - r'
+        double move = 0.0;
+        for (std::size_t l = 0; l < now.points.size(); ++l)
+          move = std::max(move, (now.points[l] - previous[v][l]).norm());
+        ASSERT_GE(volume.change, move + (now.radius - previous_radius[v]))
+            << "cycle " << i << " volume " << v;
+      }
+      previous[v].assign(now.points.begin(), now.points.end());
+      previous_radius[v] = now.radius;
+    }
+    if (i % 25 == 0 || i + 1 == trajectory.time.size()) {
+      Checker fresh(humanoid(), paperSettings());
+      fresh.cycle(q, qd, CheckMode::kRealtime);
+      for (std::size_t v = 0; v < volumes; ++v) {
+        const SschView kept = realtime.sweptVolume(static_cast<int>(v));
+        const SschView swept = fresh.sweptVolume(static_cast<int>(v));
+        ASSERT_EQ(kept.radius, swept.radius) << "cycle " << i << " volume " << v;
+        ASSERT_EQ(realtime.sweptVolumes()[v].norm_bound, fresh.sweptVolumes()[v].norm_bound);
+        for (std::size_t l = 0; l < kept.points.size(); ++l)
+          ASSERT_EQ(kept.points[l], swept.points[l]) << "cycle " << i << " volume " << v;
+      }
+      ++fresh_checks;
+    }
+  }
+  EXPECT_GE(fresh_checks, 20);
 }
 
 TEST(Checker, RunsAreDeterministic) {

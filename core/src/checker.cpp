@@ -1,6 +1,7 @@
 #include "ssch/checker.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -16,8 +17,14 @@ constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // real-time cycle anyway, and a model that asks for them most likely uses circ2 (or circS) on
 // too many joints of a chain.
 constexpr std::uint64_t kMaxVolumePoints = 1u << 20;
+constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();  // state not begun
 constexpr std::uint64_t kFlopsChange = 8;       // eq. 30 per volume, besides applySweep's share
 constexpr std::uint64_t kFlopsBoundUpdate = 6;  // eq. 31 with its rounding allowance
+
+bool sameBits(const Interval& a, const Interval& b) {
+  return std::bit_cast<std::uint64_t>(a.lo) == std::bit_cast<std::uint64_t>(b.lo) &&
+         std::bit_cast<std::uint64_t>(a.hi) == std::bit_cast<std::uint64_t>(b.hi);
+}
 
 int stepsToAncestor(const Kinematics& kinematics, int frame, int ancestor) {
   int steps = 0;
@@ -120,9 +127,13 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
   joint_sweeps_.reserve(kinematics_.frameCount());
   for (int f = 0; f < kinematics_.frameCount(); ++f)
     joint_sweeps_.push_back(prepareFixed(origin_[f]));
+  prepared_.assign(kinematics_.frameCount(), Interval{});
+  frame_moved_.assign(kinematics_.frameCount(), 1);
+  volume_moved_.assign(volumes_.size(), 0);  // a body in its own frame never moves
+  volume_swept_.assign(volumes_.size(), 0);
   bounds_.assign(pairs_.size(), 0.0);
   states_.assign(pairs_.size(), GjkState{});
-  begun_.assign(pairs_.size(), std::numeric_limits<std::uint64_t>::max());
+  begun_.assign(pairs_.size(), kNever);
 }
 
 CheckerCounts Checker::counts() const {
@@ -143,7 +154,7 @@ SschView Checker::sweptVolume(int index) const {
 void Checker::reset() noexcept {
   std::fill(bounds_.begin(), bounds_.end(), 0.0);
   std::fill(states_.begin(), states_.end(), GjkState{});
-  std::fill(begun_.begin(), begun_.end(), std::numeric_limits<std::uint64_t>::max());
+  std::fill(begun_.begin(), begun_.end(), kNever);
   has_previous_ = false;
   round_robin_ = 0;
 }
@@ -151,18 +162,36 @@ void Checker::reset() noexcept {
 void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bool measure,
                        std::uint64_t& flops) {
   intervals_.compute(q, qd, frame_intervals_);
+  // prepareJointSweep and applySweep are deterministic functions of their inputs, so a joint whose
+  // interval has the same bits as at its last preparation yields the same maps, and a volume whose
+  // input volume and joint are both unchanged would be swept into the same points, radius and norm
+  // bound: those are kept instead of recomputed. Bitwise, not ==, since -0.0 == 0.0.
   for (int f = 0; f < kinematics_.frameCount(); ++f) {
     const auto& joint = kinematics_.frame(f).joint;
-    if (joint) joint_sweeps_[f] = prepareJointSweep(*joint, frame_intervals_[f], origin_[f], flops);
+    frame_moved_[f] = !swept_ || (joint && !sameBits(frame_intervals_[f], prepared_[f]));
+    if (joint && frame_moved_[f]) {
+      joint_sweeps_[f] = prepareJointSweep(*joint, frame_intervals_[f], origin_[f], flops);
+      prepared_[f] = frame_intervals_[f];
+    }
   }
   for (const std::vector<int>& chain : body_volumes_) {
     for (std::size_t k = 1; k < chain.size(); ++k) {
       const SweptVolume& in = volumes_[chain[k - 1]];
       SweptVolume& out = volumes_[chain[k]];
+      const bool change = measure && out.used;
+      volume_moved_[chain[k]] = frame_moved_[in.frame] || volume_moved_[chain[k - 1]];
+      if (!volume_moved_[chain[k]]) {
+        // The same points as last cycle: eq. 30 with no move, exactly what measuring gives.
+        if (change) {
+          out.change = rounding::sweepChange(0.0, out.radius, out.radius);
+          flops += kFlopsChange;
+        }
+        continue;
+      }
+      volume_swept_[chain[k]] = cycle_number_;
       // The step from in.frame to its parent (= out.frame): its joint, then its origin. The
       // output overwrites last cycle's points of the volume in place; where eq. 30 is needed,
       // applySweep measures their moves on the way.
-      const bool change = measure && out.used;
       double max_move = 0.0;
       const SweepOutput swept = applySweep(
           joint_sweeps_[in.frame], std::span<const Vec3>(points_.data() + in.offset, in.count),
@@ -177,6 +206,7 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
       out.norm_bound = swept.norm_bound;
     }
   }
+  swept_ = true;
 }
 
 bool Checker::stepPair(int p, std::uint64_t& remaining, CycleResult& result) {
@@ -221,10 +251,18 @@ void Checker::runRealtime(CycleResult& result) {
     std::fill(bounds_.begin(), bounds_.end(), 0.0);  // no valid bound yet (paper Fig. 10)
   } else {
     for (std::size_t p = 0; p < pairs_.size(); ++p) {  // eq. 31
-      const double shrink =
-          volumes_[pairs_[p].volume_a].change + volumes_[pairs_[p].volume_b].change;
+      const BodyPair& pair = pairs_[p];
+      const double shrink = volumes_[pair.volume_a].change + volumes_[pair.volume_b].change;
       // eq. 31 with its rounding allowance (rounding.hpp).
       bounds_[p] = rounding::shrinkBound(bounds_[p], shrink);
+      // Neither volume was swept anew since the pair's state began: its geometry is bitwise the
+      // one the state was computed on, so the state carries on as the warm start itself (its
+      // bounds hold for this geometry), and gjkBegin, which would restart from its simplex and
+      // lose its lower bound, is not needed.
+      if (begun_[p] != kNever &&
+          begun_[p] >= std::max(volume_swept_[pair.volume_a], volume_swept_[pair.volume_b])) {
+        begun_[p] = cycle_number_;
+      }
     }
     result.sweep_flops += kFlopsBoundUpdate * pairs_.size();
   }

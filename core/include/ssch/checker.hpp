@@ -15,7 +15,10 @@
 // Real-time FLOP budget: before each GJK step the checker compares the step's worst case
 // (gjkWorstCaseBeginFlops / gjkWorstCaseIterationFlops in gjk.hpp) with what is left, so a cycle
 // never spends more than `budget_flops` on distances.
-// The sweep and eq. 30-31 cost a fixed amount per cycle that depends only on the model.
+// The sweep and eq. 30-31 cost at most a fixed amount per cycle that depends only on the model:
+// a swept volume whose inputs (the joint intervals on its chain) are bitwise those of the last
+// sweep is not swept again, since the sweep would reproduce its points bit for bit; its FLOPs are
+// then not spent and not counted.
 #pragma once
 
 #include <cstdint>
@@ -128,6 +131,14 @@ class Checker {
   std::vector<Pose> origin_;               // per frame
   std::vector<Interval> frame_intervals_;  // per frame
   std::vector<JointSweep> joint_sweeps_;   // per frame
+  // Skipping unchanged sweeps: the interval joint_sweeps_[f] was prepared for, whether it differs
+  // from the one before (per frame), whether a volume was swept anew this cycle (per volume), and
+  // whether the buffer holds the sweep of those intervals at all (false before the first cycle).
+  std::vector<Interval> prepared_;
+  std::vector<char> frame_moved_;
+  std::vector<char> volume_moved_;
+  std::vector<std::uint64_t> volume_swept_;  // per volume: cycle in which it was last swept anew
+  bool swept_ = false;
 
   std::vector<BodyPair> pairs_;
   std::vector<double> bounds_;        // D per pair
