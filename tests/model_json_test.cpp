@@ -77,23 +77,22 @@ TEST(ModelJson, WritesAtomicallyAndReadsTheFileBack) {
   }
 }
 
-TEST(ModelJson, DefaultSweepsFollowThePaper) {
-  // A trunk of two joints, then two limbs of five joints each: circ2 on the trunk and on the
-  // first three joints of each limb, circ1 beyond.
+// A frame tree given as "name:parent:type" (type revolute, prismatic or fixed), with its
+// default sweeps as "name=operator ..." in frame order.
+std::string defaultSweeps(const std::vector<std::string>& tree) {
   std::string frames = R"({"name": "root"})";
-  auto add = [&](const std::string& name, const std::string& parent) {
-    frames += R"(, {"name": ")" + name + R"(", "parent": ")" + parent +
-              R"(", "joint": {"name": ")" + name +
-              R"(", "type": "revolute", "axis": [0, 0, 1], "lower": -1, "upper": 1}})";
-  };
-  add("t0", "root");
-  add("t1", "t0");
-  for (const std::string limb : {"l", "r"}) {
-    std::string parent = "t1";
-    for (int i = 0; i < 5; ++i) {
-      add(limb + std::to_string(i), parent);
-      parent = limb + std::to_string(i);
+  for (const std::string& entry : tree) {
+    const std::size_t a = entry.find(':');
+    const std::size_t b = entry.find(':', a + 1);
+    const std::string name = entry.substr(0, a);
+    const std::string type = entry.substr(b + 1);
+    frames +=
+        R"(, {"name": ")" + name + R"(", "parent": ")" + entry.substr(a + 1, b - a - 1) + R"(")";
+    if (type != "fixed") {
+      frames += R"(, "joint": {"name": ")" + name + R"(", "type": ")" + type +
+                R"(", "axis": [0, 0, 1], "lower": -1, "upper": 1})";
     }
+    frames += "}";
   }
   const Model m = parseModel(
       R"({"format": "ssch-model", "version": 1, "frames": [)" + frames + R"(], "bodies": []})",
@@ -102,9 +101,41 @@ TEST(ModelJson, DefaultSweepsFollowThePaper) {
   for (const Frame& f : m.frames) {
     if (f.joint) sweeps += f.name + "=" + toString(f.joint->sweep) + " ";
   }
-  EXPECT_EQ(sweeps,
+  return sweeps;
+}
+
+std::vector<std::string> chain(const std::string& prefix, const std::string& parent, int joints,
+                               const std::string& type = "revolute") {
+  std::vector<std::string> out;
+  for (int i = 0; i < joints; ++i) {
+    out.push_back(prefix + std::to_string(i) + ":" +
+                  (i == 0 ? parent : prefix + std::to_string(i - 1)) + ":" + type);
+  }
+  return out;
+}
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(ModelJson, DefaultSweepsFollowThePaper) {
+  // A trunk of two joints, then two limbs of five joints each: circ2 on the trunk and on the
+  // first three joints of each limb, circ1 beyond.
+  EXPECT_EQ(defaultSweeps(chain("t", "root", 2) + chain("l", "t1", 5) + chain("r", "t1", 5)),
             "t0=circ2 t1=circ2 l0=circ2 l1=circ2 l2=circ2 l3=circ1 l4=circ1 r0=circ2 r1=circ2 "
             "r2=circ2 r3=circ1 r4=circ1 ");
+  // An arm with a two-finger gripper (panda): the fingers of one joint each are no branching, so
+  // the arm is one limb and not a trunk of circ2 throughout.
+  EXPECT_EQ(defaultSweeps(chain("a", "root", 7) + std::vector<std::string>{"hand:a6:fixed"} +
+                          chain("f", "hand", 1, "prismatic") + chain("g", "hand", 1, "prismatic")),
+            "a0=circ2 a1=circ2 a2=circ2 a3=circ1 a4=circ1 a5=circ1 a6=circ1 f0=trans1 g0=trans1 ");
+  // Two arms whose hands have fingers of three joints: the trunk ends at the first branching;
+  // the arms are limbs of the torso, the fingers limbs of the hand.
+  EXPECT_EQ(defaultSweeps(chain("t", "root", 1) + chain("l", "t0", 4) + chain("r", "t0", 2) +
+                          chain("i", "l3", 3) + chain("m", "l3", 3)),
+            "t0=circ2 l0=circ2 l1=circ2 l2=circ2 l3=circ1 r0=circ2 r1=circ2 i0=circ2 i1=circ2 "
+            "i2=circ2 m0=circ2 m1=circ2 m2=circ2 ");
 }
 
 struct Malformed {

@@ -175,9 +175,14 @@ IgnorePair readIgnorePair(const Reader& in, const Json& value, const std::string
 
 }  // namespace
 
-// DESIGN.md's default, as the paper uses it for Justin: circ2 (trans2) on the trunk below the
-// first branching of the tree and on the first three joints of every limb after a branching,
-// circ1 (trans1) beyond. A serial chain is one limb.
+// DESIGN.md's default, as the paper uses it for Justin: circ2 (trans2) from the root up to the
+// third joint of each limb, circ1 (trans1) beyond, because the joints near the root have the
+// longest levers. What a limb is: the tree branches into limbs at a frame with at least two child
+// subtrees of two joints or more, so the fingers of a gripper (one joint each) do not turn the arm
+// that carries them into a trunk. The trunk (circ2 throughout) is the path from the root to the
+// first such branching; a tree without one is a single limb. Below the first branching, a limb's
+// joints are counted from the nearest branching above it, so fingers of several joints are limbs
+// of the hand.
 void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep) {
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < model.frames.size(); ++i) index[model.frames[i].name] = i;
@@ -187,33 +192,34 @@ void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep) {
     if (!model.frames[i].parent.empty())
       parent[i] = static_cast<int>(index[model.frames[i].parent]);
   }
-  // moving[i]: the subtree of frame i holds a joint; branches[i]: children with moving subtrees.
-  std::vector<bool> moving(n, false);
+  std::vector<int> joints(n, 0);  // joints in the subtree of frame i, its own included
   for (std::size_t i = 0; i < n; ++i) {
     if (!model.frames[i].joint) continue;
-    for (int at = static_cast<int>(i); at >= 0 && !moving[at]; at = parent[at]) moving[at] = true;
+    for (int at = static_cast<int>(i); at >= 0; at = parent[at]) ++joints[at];
   }
-  std::vector<int> branches(n, 0);
+  std::vector<int> limbs(n, 0);  // child subtrees with two joints or more
   for (std::size_t i = 0; i < n; ++i) {
-    if (parent[i] >= 0 && moving[i]) ++branches[parent[i]];
+    if (parent[i] >= 0 && joints[i] >= 2) ++limbs[parent[i]];
   }
-  std::vector<bool> below_branch(n, false);  // an ancestor of (or at) a branching frame
+  const auto branches = [&](int frame) { return limbs[frame] >= 2; };
+  std::vector<bool> trunk(n, false);
   for (std::size_t i = 0; i < n; ++i) {
-    if (branches[i] < 2) continue;
-    for (int at = static_cast<int>(i); at >= 0 && !below_branch[at]; at = parent[at]) {
-      below_branch[at] = true;
-    }
+    if (!branches(static_cast<int>(i))) continue;
+    bool first = true;
+    for (int at = parent[i]; at >= 0 && first; at = parent[at]) first = !branches(at);
+    if (!first) continue;
+    for (int at = static_cast<int>(i); at >= 0; at = parent[at]) trunk[at] = true;
   }
   for (std::size_t i = 0; i < n; ++i) {
     auto& joint = model.frames[i].joint;
     if (!joint || has_sweep[i]) continue;
-    // Joints of this frame's limb: count joints up to the nearest branching ancestor.
+    // This joint's place in its limb: the joints from it up to the nearest branching above it.
     int in_limb = 0;
-    for (int at = static_cast<int>(i); at >= 0 && !(at != static_cast<int>(i) && branches[at] >= 2);
+    for (int at = static_cast<int>(i); at >= 0 && !(at != static_cast<int>(i) && branches(at));
          at = parent[at]) {
       if (model.frames[at].joint) ++in_limb;
     }
-    const bool precise = below_branch[i] || in_limb <= 3;
+    const bool precise = trunk[i] || in_limb <= 3;
     const bool rotary = joint->type != JointType::kPrismatic;
     using Kind = SweepOperator::Kind;
     joint->sweep.kind = rotary ? (precise ? Kind::kCirc2 : Kind::kCirc1)

@@ -84,8 +84,9 @@ struct Model {
 inline constexpr int kMaxFrameDepth = 1000;
 
 /// Sets DESIGN.md's default sweep operator on every joint i with !has_sweep[i]: circ2 (trans2 for
-/// prismatic joints) on the trunk below the first branching of the tree and on the first three
-/// joints of every limb after a branching, circ1 (trans1) beyond; a serial chain is one limb.
+/// prismatic joints) on the trunk, from the root to the first frame where the tree branches into
+/// two or more limbs of at least two joints, and on the first three joints of every limb; circ1
+/// (trans1) beyond. A tree without such a branching (an arm with a gripper) is one limb.
 /// `model` must have a sound frame tree (validateModel's structure checks).
 void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep);
 
