@@ -134,6 +134,12 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
   bounds_.assign(pairs_.size(), 0.0);
   states_.assign(pairs_.size(), GjkState{});
   begun_.assign(pairs_.size(), kNever);
+  for (const BodyPair& pair : pairs_) {
+    const std::size_t na = volumes_[pair.volume_a].count;
+    const std::size_t nb = volumes_[pair.volume_b].count;
+    worst_begin_.push_back(gjkWorstCaseBeginFlops(na, nb));
+    worst_iteration_.push_back(gjkWorstCaseIterationFlops(na, nb));
+  }
 }
 
 CheckerCounts Checker::counts() const {
@@ -216,11 +222,11 @@ bool Checker::stepPair(int p, std::uint64_t& remaining, CycleResult& result) {
   GjkState& state = states_[p];
   const std::uint64_t before = begun_[p] == cycle_number_ ? state.flops : 0;
   if (begun_[p] != cycle_number_) {
-    if (gjkWorstCaseBeginFlops(a.points.size(), b.points.size()) > remaining) return false;
+    if (worst_begin_[p] > remaining) return false;
     gjkBegin(state, a, b, volumes_[pair.volume_a].norm_bound, volumes_[pair.volume_b].norm_bound);
     begun_[p] = cycle_number_;
   } else {
-    if (gjkWorstCaseIterationFlops(a.points.size(), b.points.size()) > remaining) return false;
+    if (worst_iteration_[p] > remaining) return false;
     gjkIterate(state, a, b, settings_.gjk);
     ++result.gjk_iterations;
   }

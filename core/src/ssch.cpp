@@ -47,30 +47,28 @@ template <typename V, int W>
     best_index[j] = 0.0;
     index[j] = j;
   }
-  const auto scan = [&](const std::size_t* at) {
-    V x, y, z;
-    for (int j = 0; j < W; ++j) {
-      x[j] = xyz[3 * at[j]];
-      y[j] = xyz[3 * at[j] + 1];
-      z[j] = xyz[3 * at[j] + 2];
-    }
+  const auto scan = [&](const V& x, const V& y, const V& z) {
     const V dot = x * dx + y * dy + z * dz;
     best_index = dot > best ? index : best_index;
     best = dot > best ? dot : best;
   };
-  std::size_t at[W];
   std::size_t l = 0;
   for (; l + W <= n; l += W) {
-    for (int j = 0; j < W; ++j) at[j] = l + j;
-    scan(at);
+    V x, y, z;
+    lanes::loadPoints<V, W>(xyz + 3 * l, x, y, z);
+    scan(x, y, z);
     index += static_cast<double>(W);
   }
   if (l < n) {
+    V x, y, z;
     for (int j = 0; j < W; ++j) {
-      at[j] = std::min(l + j, n - 1);
-      index[j] = static_cast<double>(at[j]);
+      const std::size_t at = std::min(l + j, n - 1);
+      index[j] = static_cast<double>(at);
+      x[j] = xyz[3 * at];
+      y[j] = xyz[3 * at + 1];
+      z[j] = xyz[3 * at + 2];
     }
-    scan(at);
+    scan(x, y, z);
   }
   int winner = 0;
   for (int j = 1; j < W; ++j) {

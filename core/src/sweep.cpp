@@ -194,14 +194,20 @@ template <typename V, int W>
     const double a00 = a(0, 0), a01 = a(0, 1), a02 = a(0, 2), a10 = a(1, 0), a11 = a(1, 1),
                  a12 = a(1, 2), a20 = a(2, 0), a21 = a(2, 1), a22 = a(2, 2);
     const double tx = s.translation[k].x(), ty = s.translation[k].y(), tz = s.translation[k].z();
-    for (std::size_t l = 0; l < n; l += W) {
+    // One group of W points: `at` their indices, `full` when they are l .. l + W - 1 (n - l >= W),
+    // which loads and, for one map, stores them with whole-vector moves (lanes.hpp).
+    const auto group = [&](std::size_t l, bool full) {
       std::size_t at[W];
       V x, y, z;
-      for (int j = 0; j < W; ++j) {
-        at[j] = std::min(l + j, n - 1);
-        x[j] = in[3 * at[j]];
-        y[j] = in[3 * at[j] + 1];
-        z[j] = in[3 * at[j] + 2];
+      for (int j = 0; j < W; ++j) at[j] = std::min(l + j, n - 1);
+      if (full) {
+        lanes::loadPoints<V, W>(in + 3 * l, x, y, z);
+      } else {
+        for (int j = 0; j < W; ++j) {
+          x[j] = in[3 * at[j]];
+          y[j] = in[3 * at[j] + 1];
+          z[j] = in[3 * at[j] + 2];
+        }
       }
       if constexpr (decltype(with_rho)::value) {
         // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel near the axis.
@@ -213,25 +219,37 @@ template <typename V, int W>
       const V ox = a00 * x + a01 * y + a02 * z + tx;
       const V oy = a10 * x + a11 * y + a12 * z + ty;
       const V oz = a20 * x + a21 * y + a22 * z + tz;
+      const bool packed = full && m == 1;          // the W outputs are consecutive points
       if constexpr (decltype(with_move)::value) {  // eq. 30: moves since the last cycle
         V old_x, old_y, old_z;
-        for (int j = 0; j < W; ++j) {
-          const double* o = dst + 3 * (at[j] * m + k);
-          old_x[j] = o[0];
-          old_y[j] = o[1];
-          old_z[j] = o[2];
+        if (packed) {
+          lanes::loadPoints<V, W>(dst + 3 * l, old_x, old_y, old_z);
+        } else {
+          for (int j = 0; j < W; ++j) {
+            const double* o = dst + 3 * (at[j] * m + k);
+            old_x[j] = o[0];
+            old_y[j] = o[1];
+            old_z[j] = o[2];
+          }
         }
         const V dx = ox - old_x, dy = oy - old_y, dz = oz - old_z;
         const V d2 = dx * dx + dy * dy + dz * dz;
         max_move2 = d2 > max_move2 ? d2 : max_move2;
       }
-      for (int j = 0; j < W; ++j) {
-        double* o = dst + 3 * (at[j] * m + k);
-        o[0] = ox[j];
-        o[1] = oy[j];
-        o[2] = oz[j];
+      if (packed) {
+        lanes::storePoints<V, W>(dst + 3 * l, ox, oy, oz);
+      } else {
+        for (int j = 0; j < W; ++j) {
+          double* o = dst + 3 * (at[j] * m + k);
+          o[0] = ox[j];
+          o[1] = oy[j];
+          o[2] = oz[j];
+        }
       }
-    }
+    };
+    std::size_t l = 0;
+    for (; l + W <= n; l += W) group(l, true);
+    if (l < n) group(l, false);
   };
   const auto all = [&](auto with_move) {
     pass(0, std::true_type{}, with_move);

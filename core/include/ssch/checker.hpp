@@ -144,6 +144,9 @@ class Checker {
   std::vector<double> bounds_;        // D per pair
   std::vector<GjkState> states_;      // per pair, persistent across cycles
   std::vector<std::uint64_t> begun_;  // cycle number in which the pair's state last began
+  // Per pair, gjkWorstCaseBeginFlops and gjkWorstCaseIterationFlops of its point counts (fixed).
+  std::vector<std::uint64_t> worst_begin_;
+  std::vector<std::uint64_t> worst_iteration_;
   std::uint64_t cycle_number_ = 0;
   std::size_t round_robin_ = 0;
 };
