@@ -7,11 +7,10 @@ target_include_directories(ssch_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(NLopt REQUIRED)
 target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL NLopt::nlopt ssch_warnings)
 
-# The real robots' bodies for the fitter's regression test and benchmark (urdfdom, assimp).
+# The real robots' bodies for the fitter's regression test and benchmark (the product's loader).
 add_library(ssch_fit_test_support STATIC fit_support/robot_bodies.cpp)
 target_include_directories(ssch_fit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ssch_fit_test_support PUBLIC ssch::fit PRIVATE urdfdom::urdfdom_model
-                                                                      ssch_warnings)
+target_link_libraries(ssch_fit_test_support PUBLIC ssch::fit PRIVATE ssch_warnings)
 
 # Test support shared by several tests: running the real tools as child processes, and the
 # ground truth of motion safety (random motions, densely sampled braking motions).

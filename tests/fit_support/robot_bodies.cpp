@@ -1,12 +1,9 @@
 #include "fit_support/robot_bodies.hpp"
 
-#include <urdf_parser/urdf_parser.h>
-
-#include <Eigen/Geometry>
 #include <cstdlib>
-#include <stdexcept>
 
-#include "ssch/fit/mesh_loader.hpp"
+#include "ssch/fit/urdf_loader.hpp"
+#include "ssch/fit/urdf_model.hpp"
 
 namespace ssch::fit::test {
 
@@ -23,25 +20,10 @@ std::filesystem::path robotsDir(const std::filesystem::path& fallback_source) {
 }
 
 std::vector<RobotBody> loadRobotBodies(const std::filesystem::path& dir, const std::string& robot) {
-  const std::filesystem::path urdf = dir / "robot.urdf";
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf.string());
-  if (!model) throw std::runtime_error(urdf.string() + ": urdfdom cannot read it");
+  RobotInput input = robotInput(loadUrdf(dir / "robot.urdf"), RobotOptions{});
   std::vector<RobotBody> bodies;
-  for (const auto& [name, link] : model->links_) {
-    RobotBody body{robot, name, {}};
-    for (const urdf::CollisionSharedPtr& collision : link->collision_array) {
-      if (!collision->geometry || collision->geometry->type != urdf::Geometry::MESH) continue;
-      const auto& mesh = static_cast<const urdf::Mesh&>(*collision->geometry);
-      const urdf::Pose& o = collision->origin;
-      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.translate(Vec3(o.position.x, o.position.y, o.position.z));
-      pose.rotate(Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z));
-      const Vec3 scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-      for (const Vec3& p : loadMesh(dir / mesh.filename).vertices()) {
-        body.vertices.push_back(pose * scale.cwiseProduct(p));
-      }
-    }
-    if (!body.vertices.empty()) bodies.push_back(std::move(body));
+  for (BodyInput& body : input.bodies) {
+    bodies.push_back({robot, body.name, body.source, std::move(body.vertices)});
   }
   return bodies;
 }

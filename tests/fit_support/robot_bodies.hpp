@@ -1,9 +1,9 @@
-// The bodies of the real robots in ../shared/robots (panda, ur5, icub, baxter), one per link with
-// collision geometry, for the fitter's regression test and benchmark. Read with urdfdom: each
-// <collision> element's mesh (assimp, ssch::fit::loadMesh, with the element's scale and origin) in
-// the link frame; the elements of a link are merged into one body. Links whose collision geometry
-// is only URDF primitives (box, cylinder, sphere) are skipped: tessellating them is the URDF
-// loader's job (helper `urdf`), and a primitive's hull is not a CAD mesh.
+// The bodies of the real robots in ../shared/robots (panda, ur5, icub, baxter) for the fitter's
+// regression test and benchmark, exactly as `ssch-fit ROBOT.urdf` sees them: the product's URDF
+// loader (loadUrdf, urdf_loader.hpp) and robotInput (urdf_model.hpp) with default options, i.e.
+// one body per link with collision geometry (meshes with scale and origin, URDF primitives
+// tessellated), in its model frame (a link below fixed joints is expressed in the frame it is
+// merged into), in the URDF's link order.
 #pragma once
 
 #include <filesystem>
@@ -15,8 +15,9 @@
 namespace ssch::fit::test {
 
 struct RobotBody {
-  std::string robot;  ///< "panda"
-  std::string link;   ///< "panda_link3"
+  std::string robot;   ///< "panda"
+  std::string link;    ///< the body's name in the model: "panda_link3"
+  std::string source;  ///< what it is made of: "meshes/collision/link3.obj", "box 0.1 x ..."
   std::vector<Vec3> vertices;
 };
 
@@ -27,8 +28,7 @@ const std::vector<std::string>& robotNames();
 /// $SSCH_SOURCE_DIR (set by ctest), else `fallback_source`/../shared/robots.
 std::filesystem::path robotsDir(const std::filesystem::path& fallback_source);
 
-/// The mesh bodies of `dir`/robot.urdf, in the URDF's link order (urdfdom keeps links by name,
-/// so this is by name). Throws std::runtime_error when the URDF cannot be read.
+/// The bodies of `dir`/robot.urdf. Throws ssch::InputError (one line) when it cannot be read.
 std::vector<RobotBody> loadRobotBodies(const std::filesystem::path& dir, const std::string& robot);
 
 }  // namespace ssch::fit::test
