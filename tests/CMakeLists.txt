@@ -12,6 +12,13 @@ add_library(ssch_fit_test_support STATIC fit_support/robot_bodies.cpp)
 target_include_directories(ssch_fit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ssch_fit_test_support PUBLIC ssch::fit PRIVATE ssch_warnings)
 
+# The fitter benchmark's baselines (CGAL's minimum sphere and optimal box, exactly containing
+# capsules), built always so that fit_baselines_test checks them in every build.
+add_library(ssch_fit_baselines STATIC bench/fit_baselines.cpp)
+target_include_directories(ssch_fit_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ssch_fit_baselines PUBLIC ssch_oracle Eigen3::Eigen PRIVATE CGAL::CGAL
+                                                                                 ssch_warnings)
+
 # Test support shared by several tests: running the real tools as child processes, and the
 # ground truth of motion safety (random motions, densely sampled braking motions).
 add_library(ssch_test_support STATIC support/child_process.cpp support/braking_motion.cpp)
@@ -60,6 +67,7 @@ ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_nlopt_test ssch::fit)
 ssch_add_test(fit_capsule_test ssch::fit)
 ssch_add_test(fit_regression_test ssch::fit ssch_fit_test_support)
+ssch_add_test(fit_baselines_test ssch_fit_baselines)
 ssch_add_test(fit_loader_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)

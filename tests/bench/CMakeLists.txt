@@ -21,5 +21,6 @@ target_compile_definitions(checker_bench PRIVATE SSCH_SOURCE_DIR="${PROJECT_SOUR
 # Fitter benchmark (scripts/bench-fit): every link of the real robots at n = 1..8 against the
 # convex hull, CGAL's minimum sphere and optimal OBB, a PCA capsule and the optimal capsule.
 add_executable(fit_bench fit_bench.cpp)
-target_link_libraries(fit_bench PRIVATE ssch::fit ssch_fit_test_support ssch_oracle CLI11::CLI11 ssch_warnings)
+target_link_libraries(fit_bench PRIVATE ssch::fit ssch_fit_test_support ssch_fit_baselines
+                                        CLI11::CLI11 ssch_warnings)
 target_compile_definitions(fit_bench PRIVATE SSCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
