@@ -172,9 +172,10 @@ def main():
     others = [m for m in fitted if m != "slp"]
     if others:
         out.append("\n## SLP against the NLopt optimizers (same bodies, n, restarts, seed)\n")
-        out.append("| optimizer | n | median vol/hull | median vol / SLP vol | smaller / larger "
-                   "than SLP (>0.1%) | median s | median s / SLP s |")
-        out.append("|---|---|---|---|---|---|---|")
+        out.append("| optimizer | n | links | median vol/hull | SLP's on the same links | "
+                   "median vol / SLP vol | smaller / larger than SLP (>0.1%) | median s | "
+                   "median s / SLP s |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
         for m in others:
             for n in ns[m]:
                 pairs = [(by[(b, m, n)], by[(b, "slp", n)]) for b in bodies
@@ -185,7 +186,8 @@ def main():
                 trel = [a["seconds"] / s["seconds"] for a, s in pairs if s["seconds"] > 0]
                 better = sum(1 for x in rel if x < 0.999)
                 larger = sum(1 for x in rel if x > 1.001)
-                out.append(f"| {m} | {n} | {med([a['ratio'] for a, _ in pairs]):.3f} | "
+                out.append(f"| {m} | {n} | {len(pairs)} | {med([a['ratio'] for a, _ in pairs]):.3f} | "
+                           f"{med([s['ratio'] for _, s in pairs]):.3f} | "
                            f"{med(rel):.4f} | {better} / {larger} | "
                            f"{med([a['seconds'] for a, _ in pairs]):.2f} | {med(trel):.2f} |")
 
@@ -234,6 +236,8 @@ def main():
     ax.axhline(med([base["obb"][b]["ratio"] for b in bodies]), color="tab:gray", ls="--",
                label=f"{LABEL['obb']} (median)")
     ax.axhline(1.0, color="black", lw=0.8, label="convex hull (lower bound)")
+    ax.plot([4, 8], [1.35, 1.15], "x", color="black", ms=10, mew=2,
+            label="targets (median, issue 4)")
     ax.set_xlabel("n (points of the SSCH)")
     ax.set_ylabel("volume / convex hull volume")
     ax.set_title(f"ssch-fit on {len(bodies)} links of {', '.join(robots)}")
