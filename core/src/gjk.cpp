@@ -377,10 +377,6 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
   return true;
 }
 
-double gjkLowerBound(const GjkState& s, double radii) {
-  return rounding::lowerBoundMinusRadii(s.hull_lower, radii);  // eq. 15-16, rounding.hpp
-}
-
 std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb) {
   return kFlopsPerAllowancePoint * (na + nb) + GjkState::kMaxSimplex * kFlopsVertex +
          kFlopsWorstClosest;

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "ssch/rounding.hpp"
 #include "ssch/ssch.hpp"
 
 namespace ssch {
@@ -75,8 +76,10 @@ bool gjkIterate(GjkState& state, const SschView& a, const SschView& b,
 GjkResult gjkResult(const GjkState& state, const SschView& a, const SschView& b);
 
 /// The state's lower bound on d(V(ra; A), V(rb; B)) for radii ra + rb (what gjkResult returns as
-/// `lower`, without the witness points).
-double gjkLowerBound(const GjkState& state, double radii);
+/// `lower`, without the witness points). Inline: the real-time checker calls it after every step.
+inline double gjkLowerBound(const GjkState& state, double radii) {
+  return rounding::lowerBoundMinusRadii(state.hull_lower, radii);  // eq. 15-16, rounding.hpp
+}
 
 /// Worst-case FLOPs of one `gjkBegin` and of one `gjkIterate` for point counts na and nb (the
 /// real-time checker reserves these before each step, so it never overspends its budget).
