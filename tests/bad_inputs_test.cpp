@@ -5,7 +5,6 @@
 // output folder empty (the tools write atomically). The controls and the degenerate meshes that
 // must still fit exit with 0 and are checked against an independent oracle.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -20,6 +19,7 @@
 #include "oracle/exact_distance.hpp"
 #include "ssch/model_json.hpp"
 #include "support/child_process.hpp"
+#include "support/scratch_dir.hpp"
 #include "support/source_dir.hpp"
 #include "test_random.hpp"
 
@@ -188,14 +188,10 @@ std::size_t verticesOutside(const std::vector<Vec3>& vertices, const Ssch& body)
 class BadInput : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("ssch_bad_inputs_" + std::to_string(::getpid()) + "_" + GetParam().name);
-    fs::remove_all(root_);
     fs::create_directories(root_ / "out");
     fs::create_directories(root_ / "gen");
   }
-  void TearDown() override { fs::remove_all(root_); }
-  fs::path root_;
+  test::ScratchDir root_{"bad_inputs_" + GetParam().name};
 };
 
 bool hasControlCharacter(const std::string& line) {

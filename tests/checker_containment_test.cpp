@@ -24,6 +24,7 @@
 #include "ssch/checker.hpp"
 #include "ssch/gjk.hpp"
 #include "ssch/point_distance.hpp"
+#include "support/rpy_matrix.hpp"
 #include "test_random.hpp"
 
 namespace ssch {
@@ -38,17 +39,6 @@ constexpr int kMaxMultiplierProduct = 32;
 constexpr int kTrees = 40;
 constexpr int kConfigurationsPerTree = 520;  // >= 10,000 in total
 constexpr int kExactDistanceEvery = 10;      // every 10th configuration: CGAL on every pair
-
-Matrix3 rpyMatrix(const Vec3& rpy) {
-  const double cr = std::cos(rpy.x()), sr = std::sin(rpy.x());
-  const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());
-  const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
-  Matrix3 rx, ry, rz;
-  rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
-  ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
-  rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
-  return rz * ry * rx;
-}
 
 Vec3 randomAxis(test::Random& random) {
   switch (random.integer(0, 4)) {
@@ -207,7 +197,7 @@ struct Counts {
 // The test's own maps for one frame at joint value `value`: motion, then origin.
 void frameMaps(const Frame& frame, double value, oracle::AffineMap& motion,
                oracle::AffineMap& origin) {
-  origin.linear = rpyMatrix(frame.origin.rpy);
+  origin.linear = test::rpyMatrix(frame.origin.rpy);
   origin.translation = frame.origin.xyz;
   motion = oracle::AffineMap{};
   if (!frame.joint) return;

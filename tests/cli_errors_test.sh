@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Bad input to ssch-check and ssch-info: every case must exit with code 2, print exactly one line
-# on stderr that names the problem, and leave no output file behind. Last, one good run writes
-# the pair table.
+# Bad command lines of ssch-check and ssch-info (the state, the options): every case must exit
+# with code 2, print exactly one line on stderr that names the problem, and leave no output file
+# behind. Last, one good run writes the pair table. Bad files (model JSON, trajectory CSV) are
+# cases of the hostile-input corpus, tests/bad_inputs/cases.txt.
 # usage: cli_errors_test.sh SSCH_CHECK SSCH_INFO SOURCE_DIR
 set -u
 check=$1
@@ -31,10 +32,6 @@ expect() {
   fi
 }
 
-csv "$header" "0,$zeros"
-expect "missing model" "cannot open the file" -- "$check" "$work/none.json" --q "$zeros"
-echo '{"format": "ssch-model", "version": 2}' > "$work/v2.json"
-expect "model version 2" "/version: expected version 1" -- "$check" "$work/v2.json" --q "$zeros"
 expect "q arity" "--q: expected 19 values" -- "$check" "$model" --q "0,0"
 expect "q NaN" "is not a finite number" -- "$check" "$model" --q "nan,${zeros#0,}"
 expect "qd arity" "--qd: expected 19 values" -- "$check" "$model" --q "$zeros" --qd "1"
@@ -42,26 +39,6 @@ expect "no input" "give the state with --q" -- "$check" "$model"
 expect "bad mode" "--mode" -- "$check" "$model" --q "$zeros" --mode fast
 expect "negative latency" "--latency" -- "$check" "$model" --q "$zeros" --latency -1
 
-csv ""
-expect "empty csv" "the file is empty" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header"
-expect "no samples" "no samples" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "${header/,neck1/}" "0,${zeros#0,}"
-expect "missing column" "no column for joint 'neck1'" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header,elbow9" "0,$zeros,0"
-expect "unknown joint" "'elbow9' is not an independent joint" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header,torso2" "0,$zeros,0"
-expect "mimic column" "'torso2' is not an independent joint" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header" "0,$zeros" "0.01,${zeros/0/nan}"
-expect "NaN" "traj.csv:3: column 'torso0': expected a finite number" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header" "0,$zeros" "0.01,$zeros,0"
-expect "row too wide" "traj.csv:3: expected 20 values, got 21" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header" "0,${zeros#0,}"
-expect "row too short" "traj.csv:2: expected 20 values, got 19" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "$header" "0.02,$zeros" "0.01,$zeros"
-expect "time not increasing" "does not increase" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
-csv "time,${header#t,}" "0,$zeros"
-expect "first column" "the first column must be 't'" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv"
 csv "$header" "0,$zeros"
 expect "plot pair" "--plot-pair" -- "$check" "$model" --trajectory "$work/traj.csv" --plot "$work/out.csv" --plot-pair "lHand,nose"
 expect "info unknown body" "--with: the model has no body 'nose'" -- "$info" "$model" --with nose

@@ -7,7 +7,6 @@
 //               realtime and plain mode (no column there is timed: FLOPs are counted). The checker
 //               is single-threaded and has no --threads option.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "support/child_process.hpp"
+#include "support/scratch_dir.hpp"
 #include "support/source_dir.hpp"
 
 #if !defined(SSCH_FIT_EXE) || !defined(SSCH_CHECK_EXE)
@@ -33,13 +33,6 @@ fs::path dataDir() {
 
 class Determinism : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ssch_determinism_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// Runs the tool; returns the bytes of `output` (a file in the test's folder).
   std::string run(std::vector<std::string> argv, const std::string& output) {
     const test::ChildResult r = test::runChild(argv, 600.0);
@@ -47,7 +40,7 @@ class Determinism : public ::testing::Test {
     return test::readBytes((dir_ / output).string());
   }
 
-  fs::path dir_;
+  test::ScratchDir dir_{"determinism_test"};
 };
 
 std::string withoutSeconds(const std::string& json) {

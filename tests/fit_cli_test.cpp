@@ -1,16 +1,10 @@
 // End-to-end tests of the ssch-fit command line: fitting meshes of the sample humanoid into a
-// model that ssch::readModel accepts, the mesh output, and bad inputs (exit code 2, one line on
+// model that ssch::readModel accepts, the mesh output, and usage errors (exit code 2, one line on
 // stderr, nothing written).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdint>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +12,8 @@
 #include "ssch/fit/validation.hpp"
 #include "ssch/model_json.hpp"
 #include "ssch/volume.hpp"
+#include "support/child_process.hpp"
+#include "support/scratch_dir.hpp"
 #include "support/source_dir.hpp"
 
 #ifndef SSCH_FIT_EXE
@@ -29,73 +25,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The path in single quotes, for the shell (built by appending: GCC 12 reports a false
-/// -Wrestrict on "'" + std::string).
-std::string q(const fs::path& path) {
-  std::string out;
-  out += '\'';
-  out += path.string();
-  out += '\'';
-  return out;
-}
-
-struct RunResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
 class FitCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ssch_fit_cli_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  RunResult run(const std::string& arguments) {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    std::string command = q(SSCH_FIT_EXE);
-    command += ' ';
-    command += arguments;
-    command += " >";
-    command += q(out);
-    command += " 2>";
-    command += q(err);
-    const int status = std::system(command.c_str());
-    RunResult result;
-    result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = slurp(out);
-    result.err = slurp(err);
-    return result;
+  /// Runs ssch-fit with `arguments`.
+  static test::ChildResult run(std::vector<std::string> arguments) {
+    arguments.insert(arguments.begin(), SSCH_FIT_EXE);
+    return test::runChild(arguments, 600.0);
   }
 
-  static std::string slurp(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
-
-  fs::path write(const std::string& name, const std::string& content) {
-    const fs::path file = dir_ / name;
-    std::ofstream(file, std::ios::binary) << content;
-    return file;
-  }
-
-  fs::path dir_;
+  test::ScratchDir dir_{"fit_cli_test"};
 };
 
 TEST_F(FitCli, FitsHumanoidMeshesIntoAValidModel) {
   const fs::path meshes = ssch::test::sourceDir() / "data/humanoid/meshes";
   const fs::path model_file = dir_ / "model.json";
   const fs::path mesh_dir = dir_ / "fitted";
-  const RunResult r =
-      run(q(meshes / "arm3.stl") + " " + q(meshes / "hand.obj") + " " + q(meshes / "hand.obj") +
-          " -o " + q(model_file) + " --restarts 100 --threads 2 --mesh-out " + q(mesh_dir));
-  ASSERT_EQ(r.code, 0) << r.err;
+  const test::ChildResult r =
+      run({(meshes / "arm3.stl").string(), (meshes / "hand.obj").string(),
+           (meshes / "hand.obj").string(), "-o", model_file.string(), "--restarts", "100",
+           "--threads", "2", "--mesh-out", mesh_dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("vol/hull"), std::string::npos) << r.out;  // the summary table
   EXPECT_EQ(r.err, "");  // no progress bar: stderr is not a TTY
 
@@ -126,39 +75,21 @@ TEST_F(FitCli, FitsHumanoidMeshesIntoAValidModel) {
   EXPECT_EQ(model.bodies[1].shape.points(), model.bodies[2].shape.points());
 }
 
-TEST_F(FitCli, BadInputsExitWithCodeTwoAndWriteNothing) {
-  const fs::path good = ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj";
-  const std::string ascii_nan =
-      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-      "vertex NaN 1 0\nendloop\nendfacet\nendsolid t\n";
-  const std::string same =
-      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 1 2 3\nvertex 1 2 3\n"
-      "vertex 1 2 3\nendloop\nendfacet\nendsolid t\n";
-  const std::vector<fs::path> bad = {
-      dir_ / "missing.stl",
-      write("empty.stl", ""),
-      write("garbage.stl", "this is not a mesh at all, just some text\n\x01\x02\x03"),
-      write("nan.stl", ascii_nan),
-      write("same.stl", same),
-  };
-  for (const fs::path& input : bad) {
-    const fs::path model_file = dir_ / "model.json";
-    const fs::path mesh_dir = dir_ / "meshes";
-    // The bad file after a good one: nothing may be written for the good one either.
-    const RunResult r = run(q(good) + " " + q(input) + " -o " + q(model_file) +
-                            " --restarts 10 --mesh-out " + q(mesh_dir));
-    EXPECT_EQ(r.code, 2) << input << ": " << r.err;
+// Bad mesh files (after a good one, so that nothing may be written for that either) are cases of
+// the hostile-input corpus, tests/bad_inputs/cases.txt; here the usage errors.
+TEST_F(FitCli, UsageErrorsExitWithCodeTwo) {
+  const std::string good = (ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj").string();
+  const std::string model = (dir_ / "x.json").string();
+  for (const std::vector<std::string>& arguments :
+       std::vector<std::vector<std::string>>{{good},  // no -o
+                                             {good, "-o", model, "--points", "17"},
+                                             {good, "-o", model, "--points", "0"},
+                                             {good, "-o", model, "--optimizer", "magic"}}) {
+    const test::ChildResult r = run(arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments.back() << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.rfind("ssch-fit: " + input.string() + ": ", 0), 0u) << r.err;
-    EXPECT_FALSE(fs::exists(model_file)) << input;
-    EXPECT_FALSE(fs::exists(mesh_dir)) << input;
+    EXPECT_FALSE(fs::exists(model));
   }
-  // Usage errors.
-  EXPECT_EQ(run(q(good)).code, 2);  // no -o
-  EXPECT_EQ(run(q(good) + " -o x.json --points 17").code, 2);
-  EXPECT_EQ(run(q(good) + " -o x.json --points 0").code, 2);
-  EXPECT_EQ(run(q(good) + " -o x.json --optimizer magic").code, 2);
-  EXPECT_FALSE(fs::exists("x.json"));
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // Tests of the fitter's mesh loading (assimp): formats, node transforms, Collada units and up
 // axis, ignored points and lines, and the one-line errors on untrusted input.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +14,7 @@
 
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/mesh_loader.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -23,20 +23,11 @@ namespace fs = std::filesystem;
 
 class FitLoader : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ssch_fit_loader_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path write(const std::string& name, const std::string& content) {
-    const fs::path file = dir_ / name;
-    std::ofstream(file, std::ios::binary) << content;
-    return file;
+    return dir_.write(name, content);
   }
 
-  fs::path dir_;
+  test::ScratchDir dir_{"fit_loader_test"};
 };
 
 bool contains(const std::vector<Vec3>& points, const Vec3& p, double tolerance = 1e-6) {
@@ -177,7 +168,7 @@ void expectOneLineError(const fs::path& file, const std::string& what) {
 TEST_F(FitLoader, BadInputGivesOneLineErrorsNamingTheFile) {
   expectOneLineError(dir_ / "missing.stl", "no such file");
   expectOneLineError(write("empty.stl", ""), "empty");
-  expectOneLineError(dir_, "not a regular file");
+  expectOneLineError(dir_.path(), "not a regular file");
   expectOneLineError(write("garbage.stl", std::string("\x01\x02garbage\xff\xfe not a mesh")), "");
   expectOneLineError(write("nan.stl",
                            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"

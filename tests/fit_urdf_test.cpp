@@ -3,7 +3,6 @@
 // fit_config, ignore_pairs and mesh_split. Expected poses are composed here from the URDF's
 // numbers with Eigen's AngleAxis, independently of the code under test.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/kinematics.hpp"
+#include "support/scratch_dir.hpp"
 #include "support/source_dir.hpp"
 
 namespace ssch::fit {
@@ -85,17 +85,12 @@ const char* kToy = R"(<?xml version="1.0"?>
 class FitUrdf : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ssch_fit_urdf_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "pkg/meshes");
     std::ofstream(dir_ / "pkg/meshes/tetra.obj") << kTetra;
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   fs::path write(const std::string& name, const std::string& content) {
-    const fs::path file = dir_ / name;
-    std::ofstream(file, std::ios::binary) << content;
-    return file;
+    return dir_.write(name, content);
   }
 
   UrdfRobot toy() { return loadUrdf(write("toy.urdf", kToy), {{"toypkg", dir_ / "pkg"}}); }
@@ -111,7 +106,7 @@ class FitUrdf : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  test::ScratchDir dir_{"fit_urdf_test"};
 };
 
 const Frame* findFrame(const Model& model, const std::string& name) {
@@ -455,12 +450,10 @@ TEST(FitIgnorePairs, AdjacentAndOverlappingAtZero) {
 }
 
 TEST(FitMeshSplit, PerFileNodeAndMesh) {
-  const fs::path file =
-      fs::temp_directory_path() / ("ssch_fit_split_" + std::to_string(::getpid()) + ".obj");
-  std::ofstream(file) << "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
-                         "o second\nv 0 0 5\nv 1 0 5\nv 0 1 5\nf 4 5 6\n";
-  const LoadedMesh mesh = loadMesh(file);
-  fs::remove(file);
+  const test::ScratchDir dir("fit_split");
+  const LoadedMesh mesh = loadMesh(dir.write("split.obj",
+                                             "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+                                             "o second\nv 0 0 5\nv 1 0 5\nv 0 1 5\nf 4 5 6\n"));
   EXPECT_EQ(splitMesh(mesh, SplitMode::kFile, "t").size(), 1u);
   EXPECT_EQ(splitMesh(mesh, SplitMode::kFile, "t")[0].vertices.size(), 6u);
   const std::vector<MeshPiece> nodes = splitMesh(mesh, SplitMode::kNode, "t");

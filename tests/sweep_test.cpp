@@ -21,6 +21,7 @@
 
 #include "oracle/exact_certificate.hpp"
 #include "ssch/point_distance.hpp"
+#include "support/rpy_matrix.hpp"
 #include "test_random.hpp"
 
 namespace ssch {
@@ -36,18 +37,6 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 Matrix3 rotation(const Vec3& axis, double angle) {
   return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-}
-
-// URDF origin: Rz(yaw) Ry(pitch) Rx(roll), written out explicitly.
-Matrix3 rpyMatrix(const Vec3& rpy) {
-  const double cr = std::cos(rpy.x()), sr = std::sin(rpy.x());
-  const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());
-  const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
-  Matrix3 rx, ry, rz;
-  rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
-  ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
-  rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
-  return rz * ry * rx;
 }
 
 Pose pose(const Matrix3& linear, const Vec3& translation) {
@@ -308,7 +297,7 @@ TEST(Sweep, FixedOriginTransformsLikeOriginPose) {
     origin.rpy = random.inBox(4.0);
     const Pose core = originPose(origin);
     // The test's own Rz Ry Rx agrees with originPose (the URDF convention).
-    EXPECT_LE((rpyMatrix(origin.rpy) - core.linear()).cwiseAbs().maxCoeff(), 4 * kEps);
+    EXPECT_LE((test::rpyMatrix(origin.rpy) - core.linear()).cwiseAbs().maxCoeff(), 4 * kEps);
     EXPECT_EQ(core.translation(), origin.xyz);
     const std::vector<Vec3> points = {random.inBox(1), random.inBox(1), random.inBox(1)};
     const double r = random.uniform(0, 0.2);
@@ -490,7 +479,7 @@ void containmentForOperator(SweepOperator op, std::uint64_t seed, int trials_per
       const double scale = trial % 7 == 3 ? 1e-3 : trial % 7 == 5 ? 30.0 : 1.0;
       const Pose origin = trial % 4 == 0
                               ? Pose::Identity()
-                              : pose(rpyMatrix(random.inBox(kPi)), scale * random.inBox(1.0));
+                              : pose(test::rpyMatrix(random.inBox(kPi)), scale * random.inBox(1.0));
       const std::vector<Vec3> points = randomPoints(random, axis, scale);
       const double r = trial % 5 == 0 ? 0.0 : scale * random.uniform(0, 0.2);
       const Interval interval = randomInterval(random, w, op.segments);
