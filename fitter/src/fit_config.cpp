@@ -38,8 +38,9 @@ const Json& object(const Json& value, const std::string& source, const std::stri
   if (!value.is_object()) fail(source, path, "expected an object");
   if (allowed.size() == 0) return value;
   for (const auto& [key, member] : value.items()) {
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
-        allowed.end()) {
+    // (an init-capture: clang 14, the fuzz build's compiler, cannot capture a structured binding)
+    if (std::find_if(allowed.begin(), allowed.end(),
+                     [&key = key](const char* a) { return key == a; }) == allowed.end()) {
       fail(source, path + "/" + escape(key), "unknown field");
     }
   }
@@ -111,7 +112,8 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source) {
                    sweep->get<std::string>() + "'");
         }
       }
-      auto number = [&](const char* key, std::optional<double>& out, bool positive) {
+      auto number = [&, &entry = entry](const char* key, std::optional<double>& out,
+                                        bool positive) {
         if (const auto it = entry.find(key); it != entry.end()) {
           out = finiteNumber(*it, source, path + "/" + key, positive);
         }

@@ -9,23 +9,32 @@ set(SSCH_FUZZ_SEEDS_model_json ${PROJECT_SOURCE_DIR}/data/humanoid/model.json
 set(SSCH_FUZZ_SEEDS_trajectory ${PROJECT_SOURCE_DIR}/data/humanoid/hands-approach.csv
                                ${PROJECT_SOURCE_DIR}/tests/bad_inputs/csv)
 set(SSCH_FUZZ_SEEDS_gjk ${CMAKE_CURRENT_SOURCE_DIR}/seeds/gjk)
-set(SSCH_FUZZ_NAMES model_json trajectory gjk)
+set(SSCH_FUZZ_SEEDS_urdf ${PROJECT_SOURCE_DIR}/data/humanoid/humanoid.urdf
+                         ${PROJECT_SOURCE_DIR}/tests/bad_inputs/urdf ${CMAKE_CURRENT_SOURCE_DIR}/seeds/urdf)
+set(SSCH_FUZZ_NAMES model_json trajectory gjk urdf)
 
-# The targets reach only the core sources without CGAL and assimp: in the clang build, only those
-# are compiled (the exact volume and the mesh export would double the build time).
-if(SSCH_FUZZ)
-  get_target_property(core_sources ssch_core SOURCES)
-  list(FILTER core_sources EXCLUDE REGEX "(volume|support_mesh|mesh_export)\\.cpp$")
-  list(TRANSFORM core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
-  add_library(ssch_fuzz_core STATIC ${core_sources})
-  target_include_directories(ssch_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
-  target_link_libraries(ssch_fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                                       PRIVATE ssch_warnings)
-  set(core ssch_fuzz_core)
-else()
-  set(core ssch::core)
-endif()
+# The fixed meshes that every mesh element of a fuzzed URDF is redirected to (fuzz_urdf.cpp).
+# Any filename goes to a usable one: a box, two assimp nodes, the segment and polygon fallbacks
+# (all small: the humanoid's 26 bodies then take milliseconds, not a second, under ASan). The
+# unusable ones are picked only by their own file name (so that the humanoid seed, with 20 meshes,
+# gets through): no triangles, not a mesh, a single vertex.
+set(SSCH_FUZZ_URDF_MESHES
+    ${PROJECT_SOURCE_DIR}/tests/bad_inputs/urdf/meshes/box.stl
+    ${CMAKE_CURRENT_SOURCE_DIR}/urdf_meshes/two-parts.obj
+    ${PROJECT_SOURCE_DIR}/tests/bad_inputs/mesh/collinear.obj
+    ${PROJECT_SOURCE_DIR}/tests/bad_inputs/mesh/coplanar.obj)
+set(SSCH_FUZZ_URDF_NAMED_MESHES
+    ${PROJECT_SOURCE_DIR}/tests/bad_inputs/mesh/lines-and-points-only.obj
+    ${PROJECT_SOURCE_DIR}/tests/bad_inputs/mesh/garbage.stl
+    ${PROJECT_SOURCE_DIR}/tests/bad_inputs/mesh/single-vertex.obj)
+list(TRANSFORM SSCH_FUZZ_URDF_MESHES PREPEND "any " OUTPUT_VARIABLE any_lines)
+list(TRANSFORM SSCH_FUZZ_URDF_NAMED_MESHES PREPEND "named " OUTPUT_VARIABLE named_lines)
+list(JOIN any_lines "\n" any_lines)
+list(JOIN named_lines "\n" named_lines)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/urdf_meshes.txt "${any_lines}\n${named_lines}\n")
 
+# The URDF target needs the fitter (CGAL, assimp, urdfdom), so the clang build compiles the core
+# and the fitter whole, and every target links the same core.
 foreach(name IN LISTS SSCH_FUZZ_NAMES)
   set(seeds ${SSCH_FUZZ_SEEDS_${name}})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
@@ -40,14 +49,21 @@ foreach(name IN LISTS SSCH_FUZZ_NAMES)
     add_executable(${target} fuzz_${name}.cpp replay_main.cpp)
     add_test(NAME fuzz_replay_${name} COMMAND ${target} ${seeds})
   endif()
-  target_link_libraries(${target} PRIVATE ${core} ssch_warnings)
+  target_link_libraries(${target} PRIVATE ssch::core ssch_warnings)
   target_compile_definitions(${target}
                              PRIVATE SSCH_HUMANOID_MODEL="${PROJECT_SOURCE_DIR}/data/humanoid/model.json")
+  if(name STREQUAL "urdf")
+    target_link_libraries(${target} PRIVATE ssch::fit)
+    target_compile_definitions(${target} PRIVATE
+                               SSCH_FUZZ_URDF_MESHES="${CMAKE_CURRENT_BINARY_DIR}/urdf_meshes.txt"
+                               SSCH_HUMANOID_DIR="${PROJECT_SOURCE_DIR}/data/humanoid")
+  endif()
   # One line per target for scripts/fuzz: NAME, the binary, the seeds.
   string(REPLACE ";" " " seed_list "${seeds}")
   string(APPEND SSCH_FUZZ_MANIFEST "${name} $<TARGET_FILE:${target}> ${seed_list}\n")
 endforeach()
 if(SSCH_FUZZ)
-  add_custom_target(fuzz_targets DEPENDS fuzz_model_json fuzz_trajectory fuzz_gjk)
+  list(TRANSFORM SSCH_FUZZ_NAMES PREPEND fuzz_ OUTPUT_VARIABLE fuzz_binaries)
+  add_custom_target(fuzz_targets DEPENDS ${fuzz_binaries})
   file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/fuzz_targets.txt CONTENT "${SSCH_FUZZ_MANIFEST}")
 endif()
