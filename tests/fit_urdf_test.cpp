@@ -305,6 +305,13 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
        "joint 'j': floating joints are not supported"},
       {"planar", robot(ab + joint(R"(type="planar")", limit)),
        "joint 'j': planar joints are not supported"},
+      // Not UTF-8 (the model JSON could not hold the name): overlong, a surrogate, above
+      // U+10FFFF, cut short, a lone continuation byte.
+      {"overlong", robot("<link name=\"a\xC0\x80\"/>"), "line 3: not valid UTF-8"},
+      {"surrogate", robot("<link name=\"a\xED\xA0\x80\"/>"), "line 3: not valid UTF-8"},
+      {"above_max", robot("<link name=\"a\xF4\x90\x80\x80\"/>"), "line 3: not valid UTF-8"},
+      {"cut_short", robot("<link name=\"a\xE2\x82\"/>"), "line 3: not valid UTF-8"},
+      {"continuation", robot("<link name=\"a\x80\"/>"), "line 3: not valid UTF-8"},
       {"negative_size",
        robot(R"(<link name="a"><collision><geometry><box size="0.1 -1 0.1"/></geometry>)"
              R"(</collision></link>)"),
@@ -317,6 +324,12 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
     EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << c.name << ": " << message;
   }
+  // Well-formed UTF-8 of two, three and four bytes is a name like any other.
+  EXPECT_EQ(errorOf([&] {
+              loadUrdf(write("utf8.urdf",
+                             robot("<link name=\"\xC3\xA9\xE2\x82\xAC\xF0\x9F\xA4\x96\"/>")));
+            }),
+            "");
   // Mesh paths: a missing file and an unknown package name the link and the path.
   const std::string missing = errorOf([&] {
     robotInput(loadUrdf(write("missing.urdf",

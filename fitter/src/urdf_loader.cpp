@@ -67,6 +67,42 @@ std::string readText(const std::filesystem::path& file, const std::string& sourc
   return text;
 }
 
+/// The 1-based line of the first byte that is not part of well-formed UTF-8 (RFC 3629: no
+/// overlong forms, no surrogates, nothing above U+10FFFF), or 0 if there is none. XML without an
+/// encoding declaration is UTF-8, and the model JSON that ssch-fit writes must be: a name or
+/// path with such a byte would fail only at the very end, after the fit.
+std::size_t badUtf8Line(const std::string& text) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) {
+      return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u;
+    };
+    const unsigned lead = byte(i);
+    if (lead == '\n') ++line;
+    std::size_t length = 1;
+    unsigned low = 0x80, high = 0xBF;  // the allowed range of the second byte
+    if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3;
+      if (lead == 0xE0) low = 0xA0;
+      if (lead == 0xED) high = 0x9F;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4;
+      if (lead == 0xF0) low = 0x90;
+      if (lead == 0xF4) high = 0x8F;
+    } else if (lead >= 0x80) {
+      return line;
+    }
+    for (std::size_t k = 1; k < length; ++k) {
+      const unsigned next = byte(i + k);
+      if (next < (k == 1 ? low : 0x80) || next > (k == 1 ? high : 0xBF)) return line;
+    }
+    i += length;
+  }
+  return 0;
+}
+
 /// What the loader reads from the XML itself: link and joint names in document order (urdfdom's
 /// maps are sorted by name) and each joint's parent and child link.
 struct Outline {
@@ -399,6 +435,9 @@ std::pair<std::string, std::filesystem::path> parsePackagePath(const std::string
 UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packages) {
   const std::string source = file.string();
   const std::string text = readText(file, source);
+  if (const std::size_t line = badUtf8Line(text); line != 0) {
+    throw InputError(source + ": line " + std::to_string(line) + ": not valid UTF-8");
+  }
   const Outline outline = readOutline(text);
   checkJointTree(outline, source);
   urdf::ModelInterfaceSharedPtr model;

@@ -5,9 +5,10 @@
 //
 // Everything the model needs is checked here, so a bad robot is refused before anything is
 // fitted: urdfdom's own errors (malformed XML, a missing parent or child link, two roots, a
-// cycle), and beyond them non-finite numbers, zero axes, mimics of unknown joints and mimic
-// cycles, unsupported joint types (floating, planar) and unresolvable mesh paths. Every error is
-// an InputError with one line that starts with the URDF file and names the link or joint.
+// cycle), and beyond them text that is not UTF-8, non-finite numbers, zero axes, mimics of
+// unknown joints and mimic cycles, unsupported joint types (floating, planar) and unresolvable
+// mesh paths. Every error is an InputError with one line that starts with the URDF file and
+// names the link or joint (or the line).
 //
 // Mesh paths: `package://NAME/REST` resolves to DIR/REST with DIR from the `packages` map
 // (--package-path NAME=DIR), else from the ROS_PACKAGE_PATH entries (ENTRY/NAME, or ENTRY itself
