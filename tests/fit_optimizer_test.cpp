@@ -165,6 +165,53 @@ TEST(FitInitialGuess, KeepsTheBestDistinctPicksInOrder) {
     EXPECT_GE(guesses[i].volume, guesses[i - 1].volume);
 }
 
+// The bounding-box starts against closed forms: on a box, the 8 corners of the box (r = 0,
+// volume = the box's) in every frame that finds it, and at n = 4 the mid-rectangle of the two long
+// axes with r = the short half-extent: a slab of thickness 2c, half-cylinders around the
+// rectangle and a ball, 8ab c + pi c^2 (2a + 2b) + 4/3 pi c^3.
+TEST(FitInitialGuess, BoxStartsAreTheBoundingBoxAndItsMidRectangle) {
+  const Vec3 half(0.15, 0.1, 0.05);
+  const double box = 8.0 * half.prod();
+  Random random(9);
+  const Eigen::Matrix3d rotation = randomRotation(random);
+  std::vector<Vec3> rotated;
+  for (const Vec3& p : boxMesh(half, 6)) rotated.push_back(rotation * p + Vec3(0.3, -0.2, 0.1));
+  for (const bool turned : {false, true}) {
+    const FitObjective objective(convexHull(turned ? rotated : boxMesh(half, 6)).corners);
+    const std::vector<InitialGuess> corners = boxStarts(objective, 8);
+    ASSERT_FALSE(corners.empty());
+    EXPECT_EQ(corners.front().restart, kBoxStart);  // CGAL's OBB comes first
+    for (const InitialGuess& g : corners) {
+      ASSERT_EQ(g.points.size(), 8u);
+      EXPECT_LE(g.radius, 1e-12);  // the box contains every target
+      EXPECT_GE(g.volume, box * (1 - 1e-9));
+      // r = eq. 34, against brute force.
+      double r = 0.0;
+      for (const Vec3& x : objective.targets()) {
+        r = std::max(r, oracle::bruteForcePointHullDistance(g.points, x));
+      }
+      EXPECT_NEAR(g.radius, r, 1e-12);
+    }
+    // The optimal OBB of a box is the box (CGAL's search is heuristic: 1e-6).
+    EXPECT_NEAR(corners.front().volume, box, 1e-6 * box) << (turned ? "rotated" : "aligned");
+    const std::vector<InitialGuess> slabs = boxStarts(objective, 4);
+    const double a = half.x(), b = half.y(), c = half.z();
+    const double slab = 8 * a * b * c + std::numbers::pi * c * c * (2 * a + 2 * b) +
+                        4.0 / 3.0 * std::numbers::pi * c * c * c;
+    ASSERT_FALSE(slabs.empty());
+    EXPECT_EQ(slabs.front().points.size(), 4u);
+    EXPECT_NEAR(slabs.front().radius, c, 1e-6 * c);
+    EXPECT_NEAR(slabs.front().volume, slab, 1e-5 * slab);
+  }
+  // The axis-aligned box: the start in the body's own axes (or an equal earlier one, which
+  // replaces it) is the box itself, to rounding.
+  const FitObjective aligned(convexHull(boxMesh(half, 6)).corners);
+  const std::vector<InitialGuess> own = boxStarts(aligned, 8);
+  EXPECT_TRUE(std::any_of(own.begin(), own.end(), [&](const InitialGuess& g) {
+    return g.radius == 0.0 && std::abs(g.volume - box) <= 1e-12 * box;
+  }));
+}
+
 // (a) n = 1 is the minimum enclosing sphere.
 TEST(FitOptimizer, OnePointIsTheMinimumEnclosingSphere) {
   Random random(11);

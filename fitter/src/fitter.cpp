@@ -163,6 +163,10 @@ InitialGuess capsuleStart(const FitObjective& objective, const FitOptions& optio
 std::string startName(int restart) {
   if (restart == kGreedyStart) return "greedy";
   if (restart == kCapsuleStart) return "capsule";
+  if (restart <= kBoxStart) {
+    static const char* const frames[kBoxFrames] = {"box obb", "box pca", "box axes"};
+    return frames[kBoxStart - restart];
+  }
   return "random " + std::to_string(restart);
 }
 
@@ -199,6 +203,9 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
   } else {
     std::vector<InitialGuess> extra;
     if (n >= 3 && options.capsule_start) extra.push_back(capsuleStart(objective, options, n));
+    if (options.box_starts) {
+      for (InitialGuess& guess : boxStarts(objective, n)) extra.push_back(std::move(guess));
+    }
     const Search search = searchPoints(objective, options, n, std::move(extra), report);
     stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);

@@ -1,6 +1,11 @@
 #include "ssch/fit/initial_guess.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/optimal_bounding_box.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -85,7 +90,90 @@ class Leaders {
   std::vector<Candidate> list_;
 };
 
+/// Rows: the axes of CGAL's optimal oriented bounding box of `targets` (its rotation into the
+/// box's frame). The seed is fixed, so the box is deterministic.
+Eigen::Matrix3d obbAxes(std::span<const Vec3> targets) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<Kernel::Point_3> points;
+  points.reserve(targets.size());
+  for (const Vec3& p : targets) points.emplace_back(p.x(), p.y(), p.z());
+  CGAL::Aff_transformation_3<Kernel> rotation;
+  // The targets are hull vertices already: no second hull (which flat bodies would not have).
+  CGAL::oriented_bounding_box(points, rotation,
+                              CGAL::parameters::use_convex_hull(false).random_seed(1));
+  Eigen::Matrix3d axes;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) axes(i, j) = CGAL::to_double(rotation.m(i, j));
+  }
+  return axes;
+}
+
+/// Rows: the principal axes of the targets (eigenvectors of their covariance).
+Eigen::Matrix3d principalAxes(std::span<const Vec3> targets) {
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : targets) mean += p;
+  mean /= static_cast<double>(targets.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : targets) covariance += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  return solver.eigenvectors().transpose();
+}
+
+/// The start of boxStarts in the frame whose rows are `axes` (orthonormal).
+std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes, int n) {
+  Vec3 lo = Vec3::Constant(kInf);
+  Vec3 hi = Vec3::Constant(-kInf);
+  for (const Vec3& p : targets) {
+    const Vec3 q = axes * p;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Vec3 centre = axes.transpose() * (0.5 * (lo + hi));
+  std::array<int, 3> order{0, 1, 2};  // axes by decreasing extent; ties by index
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int i, int j) { return hi[i] - lo[i] > hi[j] - lo[j]; });
+  std::array<Vec3, 3> half;  // the half-extents as vectors, longest first
+  for (int k = 0; k < 3; ++k) {
+    half[k] = 0.5 * (hi[order[k]] - lo[order[k]]) * axes.row(order[k]).transpose();
+  }
+  const int axes_used = n >= 8 ? 3 : n >= 4 ? 2 : n >= 2 ? 1 : 0;
+  std::vector<Vec3> points;
+  for (int corner = 0; corner < (1 << axes_used); ++corner) {
+    Vec3 p = centre;
+    for (int k = 0; k < axes_used; ++k) p += (corner >> k & 1) ? half[k] : Vec3(-half[k]);
+    points.push_back(p);
+  }
+  for (std::size_t k = 0; points.size() < static_cast<std::size_t>(n); ++k) {
+    points.push_back(points[k]);
+  }
+  return points;
+}
+
 }  // namespace
+
+std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points) {
+  const std::span<const Vec3> targets = objective.targets();
+  if (points < 1) throw std::invalid_argument("boxStarts: need n >= 1");
+  std::vector<Eigen::Matrix3d> frames;
+  // CGAL's OBB needs at least 4 points; with fewer the other frames do.
+  if (targets.size() >= 4) frames.push_back(obbAxes(targets));
+  frames.push_back(principalAxes(targets));
+  frames.push_back(Eigen::Matrix3d::Identity());
+  std::vector<InitialGuess> guesses;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    InitialGuess guess;
+    guess.restart = kBoxStart - static_cast<int>(f + (targets.size() >= 4 ? 0 : 1));
+    guess.points = boxPoints(targets, frames[f], points);
+    const bool repeated = std::any_of(guesses.begin(), guesses.end(), [&](const InitialGuess& g) {
+      return std::is_permutation(g.points.begin(), g.points.end(), guess.points.begin());
+    });
+    if (repeated) continue;
+    guess.radius = objective.radius(guess.points);
+    guess.volume = objective.volume(guess.points, guess.radius);
+    guesses.push_back(std::move(guess));
+  }
+  return guesses;
+}
 
 std::uint64_t uniformBelow(std::mt19937_64& engine, std::uint64_t k) {
   // 2^64 mod k values at the bottom are rejected, so every residue is equally likely.

@@ -19,6 +19,8 @@ namespace ssch::fit {
 namespace {
 
 const double kSqrt3 = std::sqrt(3.0);
+/// A line search minimum at t >= kFullStep took the whole LP step: the box limited it.
+constexpr double kFullStep = 0.9;
 
 /// A linearised constraint of eq. 33: d + sum_k g[k] . dP[index[k]] <= r + dr.
 struct Linearised {
@@ -152,7 +154,7 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
   std::vector<Vec3> direction(n);
   std::vector<Vec3> trial(n);
   double step = std::max(options.initial_step * scale, floor);
-  int quiet_iterations = 0;
+  std::vector<double> accepted{result.volume};  // the volume after each accepted step
   while (result.iterations < options.max_iterations) {
     const double r = result.radius;
     const double volume = result.volume;
@@ -190,6 +192,7 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
     // Step 3: the LP step.
     const std::optional<std::vector<double>> y = solveStepLp(cost, constraints, r, step);
     double achieved = 0.0;
+    bool grow = false;  // the line search took (about) the whole LP step
     if (!y) {
       ++result.lp_failures;
     } else {
@@ -219,6 +222,7 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
         evaluate();
         if (result.volume < volume) {
           achieved = best.x * largest;
+          grow = best.x >= kFullStep;
         } else {  // the pruned radius of the line search was a rounding error too optimistic
           result.points = previous;
           evaluate();
@@ -229,9 +233,8 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
     if (options.on_iteration) options.on_iteration(result.iterations);
 
     // Step 5: the next step size, and the stopping rules.
-    const double decrease = (volume - result.volume) / volume;
     if (achieved > 0.0) {
-      step = std::max(achieved, floor);
+      step = std::max(grow ? 2.0 * achieved : achieved, floor);
     } else if (step <= floor) {
       result.converged = true;  // not even the smallest step decreases the volume
       break;
@@ -239,10 +242,13 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
       step = std::max(0.1 * step, floor);  // no decrease found: retry in a smaller box
       continue;
     }
-    quiet_iterations = decrease < options.relative_tolerance ? quiet_iterations + 1 : 0;
-    if (quiet_iterations >= 2) {
-      result.converged = true;
-      break;
+    accepted.push_back(result.volume);
+    if (accepted.size() > static_cast<std::size_t>(options.window)) {
+      const double before = accepted[accepted.size() - 1 - options.window];
+      if ((before - result.volume) / before < options.relative_tolerance) {
+        result.converged = true;
+        break;
+      }
     }
   }
   return result;

@@ -2,7 +2,8 @@
 //   hull vertices (hull_points.hpp) -> random initial guesses (initial_guess.hpp) -> SLP
 //   (slp_optimizer.hpp) -> exact validation of every vertex, raising r if needed (validation.hpp).
 // The paper runs the SLP from the single best random initial guess; here it runs from the
-// `slp_starts` best distinct random guesses, from a greedy one (initial_guess.hpp) and, for
+// `slp_starts` best distinct random guesses, from a greedy one and from bounding-box ones
+// (initial_guess.hpp) and, for
 // n >= 3, from the best capsule (the fit at n = 2 with the other points on its segment), in
 // parallel, and keeps the smallest result (ties: the earlier start), because the problem has
 // local minima (slp_starts = 1 without greedy_start and capsule_start is the paper's method).
@@ -50,6 +51,7 @@ struct FitOptions {
   int slp_starts = 4;         ///< SLP runs from this many of the best random initial guesses
   bool greedy_start = true;   ///< and from the greedy one (initial_guess.hpp)
   bool capsule_start = true;  ///< and, for n >= 3, from the best capsule (fitter.cpp)
+  bool box_starts = true;     ///< and from the bounding-box starts (initial_guess.hpp)
   int threads = 0;            ///< 0: all hardware threads
   Optimizer optimizer = Optimizer::kSlp;
   VolumeMode volume = VolumeMode::kExact;  ///< what the optimizer minimises (fit_objective.hpp)
@@ -78,7 +80,8 @@ struct FitStats {
   std::string optimizer = "slp";      ///< optimizerName
   std::string volume_mode = "exact";  ///< what it minimised: "exact" or "support-grid"
   int slp_starts = 0;                 ///< local optimizer runs made
-  /// The start that won: "random K" (restart K), "greedy" or "capsule".
+  /// The start that won: "random K" (restart K), "greedy", "capsule", "box obb", "box pca" or
+  /// "box axes".
   std::string best_start;
   int slp_iterations = 0;  ///< of the run that won
   bool slp_converged = true;

@@ -43,6 +43,10 @@ struct InitialGuessOptions {
 /// InitialGuess::restart of the starts that are not random picks.
 inline constexpr int kGreedyStart = -1;
 inline constexpr int kCapsuleStart = -2;
+/// Box starts (boxStarts): kBoxStart - f for frame f (0 CGAL's optimal OBB, 1 the principal axes,
+/// 2 the body's own axes).
+inline constexpr int kBoxStart = -3;
+inline constexpr int kBoxFrames = 3;
 
 struct InitialGuess {
   std::vector<Vec3> points;
@@ -61,6 +65,19 @@ using RestartProgress = std::function<void(int done, int total)>;
 /// from the centroid; then the lowest index). On polytope-like bodies this finds the corners,
 /// which random picks rarely all hit; `restart` is kGreedyStart.
 InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
+
+/// Deterministic starts from bounding boxes of the targets (an extension of the paper), one per
+/// frame: CGAL's optimal oriented bounding box (oriented_bounding_box, fixed seed), the principal
+/// axes of the targets, and the body's own axes (CAD meshes are mostly modelled along them). In
+/// each frame, with half-extents a >= b >= c about the box's centre: for n >= 8 the box's 8
+/// corners (conv P is the box, which contains every target: r = 0 by eq. 34); for 4 <= n < 8 the
+/// 4 corners of the mid-section spanned by the two largest axes (a rounded slab, r about c); for
+/// n = 2, 3 the box's long mid-axis (a capsule); for n = 1 its centre. Points beyond those are
+/// exact copies (so conv P is exactly the box, the rectangle or the segment). Random picks lie on
+/// the body, so they rarely give a box-like conv P: on prisms the SLP from them ended in different
+/// minima on mirror-image links. Starts equal to an earlier one are left out; r and the volume are
+/// those of eq. 34.
+std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points);
 
 /// The best `options.keep` picks (fewer if there are fewer distinct ones), best first.
 std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,

@@ -13,10 +13,18 @@
 //  3. lp_solve: minimise c . (dP, dr) subject to all of them and the step box |dP|_inf <= s.
 //  4. Brent line search along the LP's dP on t in (0, kLineSearchReach), with r following eq. 34
 //     at every trial point: phi(t) = vol V(r(P + t dP); P + t dP).
-//  5. The next step size is the change achieved, |t* dP|_inf, but at least the floor. When the
-//     line search finds no decrease at all, the box shrinks tenfold instead (down to the floor).
-// Stop when the relative volume decrease of two successive steps is below `relative_tolerance`,
-// when the LP step vanishes, when a box at the floor brings no decrease, or at the cap.
+//  5. The next step size is the change achieved, |t* dP|_inf (the paper's rule), doubled when the
+//     line search took the whole LP step (t* >= 0.9: the box, not the model, limited the step),
+//     and at least the floor. Without the doubling the box can only grow through t* > 1, and on
+//     kinks of eq. 34 the line search stops at t* = 1: measured on icub l_hip_2 at n = 8, a run
+//     crawled at a constant box for 150 iterations. When the line search finds no decrease at
+//     all, the box shrinks tenfold instead (down to the floor).
+// Stop when the last `window` accepted steps together decreased the volume by less than
+// `relative_tolerance` (relative), when the LP step vanishes, when a box at the floor brings no
+// decrease, or at the cap. The window matters: in curved valleys the L-infinity box makes the
+// SLP zigzag with tiny but steady decreases per step, so a per-step test either stops in the
+// middle of a long descent or (at 1e-9, the former rule) crawls on to the cap: on panda_hand at
+// n = 8 the last 100 of 200 iterations gained 1e-4 of the volume.
 //
 // The LP omits constraints that provably cannot bind inside the box: |g_j . dP| <= sqrt(3) s
 // (the gradient of a distance to conv P is a convex combination of unit vectors; a central
@@ -41,7 +49,10 @@ enum class Derivatives {
 struct SlpOptions {
   Derivatives derivatives = Derivatives::kAnalytic;
   int max_iterations = 200;
-  double relative_tolerance = 1e-9;
+  /// Stop when the last `window` accepted steps together decreased the volume by less than this
+  /// (relative).
+  double relative_tolerance = 1e-7;
+  int window = 5;
   double initial_step = 0.05;  ///< first step box, as a fraction of the objective's scale
   double min_step = 1e-9;      ///< floor of the step box, as a fraction of the scale
   std::function<void(int iteration)> on_iteration;  ///< after each iteration, if set
