@@ -40,6 +40,12 @@ if(SSCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # build keeps the warning.
   target_compile_options(ssch_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # Clang warns that the lane helpers (core/src/lanes.hpp) take AVX vectors by value in functions
+  # not compiled for AVX. They are internal, inlined into the target("avx2") kernels or compiled
+  # for both sides within one file, so no ABI crosses a library boundary.
+  target_compile_options(ssch_warnings INTERFACE -Wno-psabi)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(fitter)
