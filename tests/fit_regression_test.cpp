@@ -103,19 +103,25 @@ TEST(FitRegression, HumanoidMeshes) {
   checkSet("humanoid", bodies);
 }
 
-TEST(FitRegression, RealRobots) {
+// One test per robot, so that ctest runs them side by side (under the sanitizers the four in one
+// test took 786 s of CI's 900 s per-test limit).
+class FitRegressionRobots : public testing::TestWithParam<std::string> {};
+
+TEST_P(FitRegressionRobots, MatchReference) {
+  const std::string& robot = GetParam();
   const fs::path dir = test::robotsDir(ssch::test::sourceDir());
-  for (const std::string& robot : test::robotNames()) {
-    if (!fs::exists(dir / robot / "robot.urdf")) {
-      GTEST_SKIP() << dir / robot << " is absent";
-    }
-    std::vector<NamedVertices> bodies;
-    for (test::RobotBody& b : test::loadRobotBodies(dir / robot, robot)) {
-      bodies.push_back({b.link, std::move(b.vertices)});
-    }
-    checkSet(robot, bodies);
+  if (!fs::exists(dir / robot / "robot.urdf")) GTEST_SKIP() << dir / robot << " is absent";
+  std::vector<NamedVertices> bodies;
+  for (test::RobotBody& b : test::loadRobotBodies(dir / robot, robot)) {
+    bodies.push_back({b.link, std::move(b.vertices)});
   }
+  checkSet(robot, bodies);
 }
+
+INSTANTIATE_TEST_SUITE_P(Robots, FitRegressionRobots, testing::ValuesIn(test::robotNames()),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
 
 }  // namespace
 }  // namespace ssch::fit
