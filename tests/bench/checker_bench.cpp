@@ -1,19 +1,24 @@
 // Checker benchmark (issue 3, performance): one control cycle of ssch::Checker on the sample
-// humanoid (data/humanoid) replaying hands-approach.csv, against what a user of FCL 0.7 would run
-// per control cycle instead: a discrete distance check of the same body pairs at configurations
-// sampled in the same joint intervals. Everything on identical inputs in the same run.
+// humanoid (data/humanoid), against what a user of FCL 0.7 would run per control cycle instead: a
+// discrete distance check of the same body pairs at configurations sampled in the same joint
+// intervals. Everything on identical inputs in the same run, on two trajectories:
+//   hands-approach  hands-approach.csv: 6 of the 19 joints move (and rest at both ends), so the
+//                   checker keeps most swept volumes and many GJK states from cycle to cycle;
+//   all-joints      all-joints.csv (scripts/generate_trajectory.py): every joint moves in every
+//                   cycle, so every volume is swept anew and every pair's state restarts (the
+//                   checker's worst case).
 //
 // Parameters as in the paper: a_max = a_B from the model (20 rad/s^2 for every joint of the
 // sample), t_L = 10 ms, real-time budget 55,000 FLOPs, safety distance 0.
 //
-// One benchmark iteration = one control cycle, i.e. the next sample of the trajectory:
-//   cycle/ssch_realtime  Checker::cycle(q, qd, CheckMode::kRealtime)
-//   cycle/ssch_plain     Checker::cycle(q, qd, CheckMode::kPlain)
-//       Each checker persists across iterations and repetitions, as in a control loop, and
-//       replays the trajectory cyclically (it starts and ends at rest in the same pose, so the
-//       replay is one continuous periodic motion). Both are warmed up over the whole trajectory
-//       once before anything is timed.
-//   cycle/fcl_<geometry>_<solver>/configs:<n>
+// One benchmark iteration = one control cycle, i.e. the next sample of trajectory TRAJ:
+//   TRAJ/ssch_realtime  Checker::cycle(q, qd, CheckMode::kRealtime)
+//   TRAJ/ssch_plain     Checker::cycle(q, qd, CheckMode::kPlain)
+//       Each checker (one per mode and trajectory) persists across iterations and repetitions, as
+//       in a control loop, and replays the trajectory cyclically (both trajectories are periodic,
+//       so the replay is one continuous motion). Every checker is warmed up over its whole
+//       trajectory once before anything is timed.
+//   TRAJ/fcl_<geometry>_<solver>/configs:<n>
 //       geometry convex: fcl::Convex of the CGAL convex hull of each body's mesh;
 //       geometry mesh:   fcl::BVHModel<fcl::OBBRSS> of each body's full triangle mesh;
 //       solver: DistanceRequest::gjk_solver_type GST_LIBCCD or GST_INDEP (FCL computes
@@ -42,10 +47,10 @@
 //              gjk_iters_mean, brake_frac (fraction of cycles that brake)
 //   fcl only:  queries (fcl::distance calls per cycle), min_dist (smallest distance seen)
 //
-// The setup also checks, over one pass of the trajectory, that every plain-mode lower bound is at
+// The setup also checks, over one pass of each trajectory, that every plain-mode lower bound is at
 // most FCL's convex-hull distance (GST_LIBCCD) of the same pair at both interval corners, plus
 // FCL's tolerance: the swept SSCH contains the body's mesh at every configuration of the box, so
-// it contains the mesh's hull too. The result is in the context entry "sanity".
+// it contains the mesh's hull too. The results are in the context entries "sanity_TRAJ".
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -94,6 +99,9 @@ using Geometry = std::shared_ptr<const fcl::CollisionGeometryd>;
 // sanity comparison of ssch's bounds with FCL's (approximate) distances.
 constexpr double kFclTolerance = 1e-6;
 
+// The trajectories in data/humanoid (without ".csv"), each benchmarked with every case.
+constexpr const char* kTrajectories[] = {"hands-approach", "all-joints"};
+
 std::filesystem::path humanoidDir() {
   return std::filesystem::path(SSCH_SOURCE_DIR) / "data" / "humanoid";
 }
@@ -120,17 +128,24 @@ struct Workspace {
   std::vector<Pose> world;
 };
 
+// One trajectory with its own checkers (their warm starts belong to the trajectory).
+struct Replay {
+  std::string name;  // file name without ".csv"
+  Trajectory trajectory;
+  std::unique_ptr<Checker> realtime;
+  std::unique_ptr<Checker> plain;
+  std::size_t realtime_next = 0;
+  std::size_t plain_next = 0;
+  std::size_t stride = 1;  // FCL cases' step through the trajectory
+};
+
 struct Scenario {
   std::string error;  // non-empty: the scenario could not be built
   Model model;
   CheckerSettings settings;
-  std::unique_ptr<Checker> realtime;
-  std::unique_ptr<Checker> plain;
-  std::unique_ptr<JointIntervals> intervals;  // for the FCL cases; uses realtime's kinematics
-  Trajectory trajectory;
-  std::size_t realtime_next = 0;
-  std::size_t plain_next = 0;
-  std::size_t stride = 1;        // FCL cases' step through the trajectory
+  std::unique_ptr<Checker> realtime;          // its kinematics and pairs serve every case
+  std::unique_ptr<JointIntervals> intervals;  // for the FCL cases
+  std::vector<Replay> replays;
   std::vector<int> body_frame;   // per body
   std::vector<Geometry> convex;  // per body
   std::vector<Geometry> mesh;    // per body
@@ -168,12 +183,11 @@ void sampleConfiguration(const Kinematics& kinematics, int k, int n, Workspace& 
 
 // One cycle of the discrete FCL check: intervals, n configurations, kinematics, all pairs.
 // Returns the smallest distance found.
-double fclCycle(const Scenario& s, const std::vector<Geometry>& geometry,
-                const fcl::DistanceRequestd& request, int configs, std::size_t sample,
-                Workspace& w) {
+double fclCycle(const Scenario& s, const Trajectory& trajectory,
+                const std::vector<Geometry>& geometry, const fcl::DistanceRequestd& request,
+                int configs, std::size_t sample, Workspace& w) {
   const Kinematics& kinematics = s.realtime->kinematics();
-  s.intervals->compute(s.trajectory.position[sample], s.trajectory.velocity[sample],
-                       w.frame_intervals);
+  s.intervals->compute(trajectory.position[sample], trajectory.velocity[sample], w.frame_intervals);
   double smallest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < configs; ++k) {
     sampleConfiguration(kinematics, k, configs, w);
@@ -194,21 +208,21 @@ std::string number(double x) {
   return out.str();
 }
 
-// Runs the plain checker over the whole trajectory once (its warm-up) and compares every bound
-// with FCL's convex-hull distances at the two interval corners. Returns the context text.
-std::string warmUpPlainAndCheck(Scenario& s) {
-  const Kinematics& kinematics = s.plain->kinematics();
-  const std::vector<BodyPair>& pairs = s.plain->pairs();
+// Runs the replay's plain checker over its whole trajectory once (its warm-up) and compares every
+// bound with FCL's convex-hull distances at the two interval corners. Returns the context text.
+std::string warmUpPlainAndCheck(const Scenario& s, Replay& r) {
+  const Kinematics& kinematics = r.plain->kinematics();
+  const std::vector<BodyPair>& pairs = r.plain->pairs();
   const fcl::DistanceRequestd request = fclRequest(fcl::GST_LIBCCD);
   Workspace w = makeWorkspace(s);
   std::size_t interval_mismatch = 0;
   std::size_t violations = 0;
   std::size_t checked = 0;
   double worst_excess = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < s.trajectory.time.size(); ++i) {
-    s.plain->cycle(s.trajectory.position[i], s.trajectory.velocity[i], CheckMode::kPlain);
-    s.intervals->compute(s.trajectory.position[i], s.trajectory.velocity[i], w.frame_intervals);
-    const std::span<const Interval> used = s.plain->frameIntervals();
+  for (std::size_t i = 0; i < r.trajectory.time.size(); ++i) {
+    r.plain->cycle(r.trajectory.position[i], r.trajectory.velocity[i], CheckMode::kPlain);
+    s.intervals->compute(r.trajectory.position[i], r.trajectory.velocity[i], w.frame_intervals);
+    const std::span<const Interval> used = r.plain->frameIntervals();
     for (std::size_t f = 0; f < used.size(); ++f) {
       if (used[f].lo != w.frame_intervals[f].lo || used[f].hi != w.frame_intervals[f].hi)
         ++interval_mismatch;
@@ -225,13 +239,13 @@ std::string warmUpPlainAndCheck(Scenario& s) {
       }
     }
     for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const double excess = s.plain->bound(static_cast<int>(p)) - fcl_min[p];
+      const double excess = r.plain->bound(static_cast<int>(p)) - fcl_min[p];
       worst_excess = std::max(worst_excess, excess);
       violations += excess > kFclTolerance ? 1 : 0;
       ++checked;
     }
   }
-  s.plain_next = 0;
+  r.plain_next = 0;
   return std::to_string(checked) + " (cycle, pair) plain bounds vs FCL convex-hull distance at " +
          "both interval corners: " + std::to_string(violations) + " bounds above FCL + " +
          number(kFclTolerance) + " m (max bound - FCL " + number(worst_excess) + " m); " +
@@ -245,15 +259,21 @@ Scenario buildScenario() {
     s.model = readModel(dir / "model.json");
     s.settings = CheckerSettings{};  // t_L 10 ms, budget 55,000 FLOPs, safety distance 0
     s.realtime = std::make_unique<Checker>(s.model, s.settings);
-    s.plain = std::make_unique<Checker>(s.model, s.settings);
     const Kinematics& kinematics = s.realtime->kinematics();
     s.intervals = std::make_unique<JointIntervals>(kinematics, s.settings.intervals);
-    s.trajectory = readTrajectory(dir / "hands-approach.csv", kinematics);
-    const std::size_t n = s.trajectory.time.size();
-    if (n == 0) throw std::runtime_error("the trajectory is empty");
-    s.stride = static_cast<std::size_t>(std::lround(0.381966 * static_cast<double>(n)));
-    s.stride = std::max<std::size_t>(s.stride, 1);
-    while (std::gcd(s.stride, n) != 1) ++s.stride;
+    for (const char* name : kTrajectories) {
+      Replay r;
+      r.name = name;
+      r.trajectory = readTrajectory(dir / (r.name + ".csv"), kinematics);
+      const std::size_t n = r.trajectory.time.size();
+      if (n == 0) throw std::runtime_error(r.name + ".csv: the trajectory is empty");
+      r.realtime = std::make_unique<Checker>(s.model, s.settings);
+      r.plain = std::make_unique<Checker>(s.model, s.settings);
+      r.stride = static_cast<std::size_t>(std::lround(0.381966 * static_cast<double>(n)));
+      r.stride = std::max<std::size_t>(r.stride, 1);
+      while (std::gcd(r.stride, n) != 1) ++r.stride;
+      s.replays.push_back(std::move(r));
+    }
 
     for (const Body& body : s.model.bodies)
       s.body_frame.push_back(kinematics.frameIndex(body.frame));
@@ -272,11 +292,18 @@ Scenario buildScenario() {
       s.mesh.push_back(meshGeometry(mesh));
     }
 
-    // Warm-up: one pass over the trajectory for each checker.
-    for (std::size_t i = 0; i < n; ++i)
-      s.realtime->cycle(s.trajectory.position[i], s.trajectory.velocity[i], CheckMode::kRealtime);
-    s.realtime_next = 0;
-    const std::string sanity = warmUpPlainAndCheck(s);
+    // Warm-up: one pass over its trajectory for each checker.
+    for (Replay& r : s.replays) {
+      for (std::size_t i = 0; i < r.trajectory.time.size(); ++i) {
+        r.realtime->cycle(r.trajectory.position[i], r.trajectory.velocity[i], CheckMode::kRealtime);
+      }
+      r.realtime_next = 0;
+      benchmark::AddCustomContext("sanity_" + r.name, warmUpPlainAndCheck(s, r));
+      benchmark::AddCustomContext("trajectory_" + r.name,
+                                  r.name + ".csv: " + std::to_string(r.trajectory.time.size()) +
+                                      " cycles, replayed cyclically; FCL cases step through it " +
+                                      "with stride " + std::to_string(r.stride));
+    }
 
     double a_lo = std::numeric_limits<double>::infinity();
     double a_hi = -a_lo;
@@ -296,16 +323,11 @@ Scenario buildScenario() {
                         number(a_lo) + ", " + number(a_hi) + "] rad/s^2 (model), budget " +
                         std::to_string(s.settings.budget_flops) + " FLOPs, safety distance " +
                         number(s.settings.safety_distance) + " m");
-    benchmark::AddCustomContext("trajectory", "hands-approach.csv: " + std::to_string(n) +
-                                                  " cycles, replayed cyclically; " +
-                                                  "FCL cases step through it with stride " +
-                                                  std::to_string(s.stride));
     benchmark::AddCustomContext(
         "fcl_geometry", "convex hulls of the body meshes: " + std::to_string(hull_min) + " to " +
                             std::to_string(hull_max) + " vertices (" + std::to_string(hull_total) +
                             " in all); meshes: " + std::to_string(triangles) +
                             " triangles in all (BVHModel<OBBRSS>)");
-    benchmark::AddCustomContext("sanity", sanity);
   } catch (const std::exception& e) {
     s.error = e.what();
   }
@@ -334,16 +356,18 @@ void setTimeCounters(benchmark::State& state, std::vector<double> times) {
   state.counters["us_median"] = median(std::move(times));
 }
 
-void benchSsch(benchmark::State& state, CheckMode mode) {
+void benchSsch(benchmark::State& state, std::size_t replay, CheckMode mode) {
   Scenario& s = scenario();
   if (!s.error.empty()) {
     state.SkipWithError(s.error.c_str());
     return;
   }
+  Replay& r = s.replays[replay];
   const bool realtime = mode == CheckMode::kRealtime;
-  Checker& checker = realtime ? *s.realtime : *s.plain;
-  std::size_t& next = realtime ? s.realtime_next : s.plain_next;
-  const std::size_t n = s.trajectory.time.size();
+  Checker& checker = realtime ? *r.realtime : *r.plain;
+  std::size_t& next = realtime ? r.realtime_next : r.plain_next;
+  const Trajectory& trajectory = r.trajectory;
+  const std::size_t n = trajectory.time.size();
   std::vector<double> times;
   times.reserve(static_cast<std::size_t>(state.max_iterations));
   double dist_sum = 0.0;
@@ -354,17 +378,16 @@ void benchSsch(benchmark::State& state, CheckMode mode) {
   std::int64_t brakes = 0;
   for (auto _ : state) {
     const Clock::time_point start = Clock::now();
-    const CycleResult r =
-        checker.cycle(s.trajectory.position[next], s.trajectory.velocity[next], mode);
+    const CycleResult c = checker.cycle(trajectory.position[next], trajectory.velocity[next], mode);
     const Clock::time_point stop = Clock::now();
-    benchmark::DoNotOptimize(r.min_distance);
+    benchmark::DoNotOptimize(c.min_distance);
     times.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
-    dist_sum += static_cast<double>(r.distance_flops);
-    sweep_sum += static_cast<double>(r.sweep_flops);
-    iters_sum += r.gjk_iterations;
-    dist_max = std::max(dist_max, r.distance_flops);
-    sweep_max = std::max(sweep_max, r.sweep_flops);
-    brakes += r.brake ? 1 : 0;
+    dist_sum += static_cast<double>(c.distance_flops);
+    sweep_sum += static_cast<double>(c.sweep_flops);
+    iters_sum += c.gjk_iterations;
+    dist_max = std::max(dist_max, c.distance_flops);
+    sweep_max = std::max(sweep_max, c.sweep_flops);
+    brakes += c.brake ? 1 : 0;
     next = next + 1 == n ? 0 : next + 1;
   }
   const auto cycles = static_cast<double>(state.iterations());
@@ -378,6 +401,7 @@ void benchSsch(benchmark::State& state, CheckMode mode) {
 }
 
 struct FclCase {
+  std::size_t replay = 0;  // index into Scenario::replays
   bool mesh = false;
   fcl::GJKSolverType solver = fcl::GST_LIBCCD;
   int configs = 2;
@@ -390,9 +414,10 @@ void benchFcl(benchmark::State& state, FclCase* c) {
     state.SkipWithError(s.error.c_str());
     return;
   }
+  const Replay& r = s.replays[c->replay];
   const std::vector<Geometry>& geometry = c->mesh ? s.mesh : s.convex;
   const fcl::DistanceRequestd request = fclRequest(c->solver);
-  const std::size_t n = s.trajectory.time.size();
+  const std::size_t n = r.trajectory.time.size();
   Workspace w = makeWorkspace(s);
   std::vector<double> times;
   std::vector<double> wall;
@@ -402,14 +427,14 @@ void benchFcl(benchmark::State& state, FclCase* c) {
   for (auto _ : state) {
     const Clock::time_point start = Clock::now();
     const double cpu_start = threadCpuMicroseconds();
-    const double d = fclCycle(s, geometry, request, c->configs, c->next, w);
+    const double d = fclCycle(s, r.trajectory, geometry, request, c->configs, c->next, w);
     const double cpu_stop = threadCpuMicroseconds();
     const Clock::time_point stop = Clock::now();
     benchmark::DoNotOptimize(d);
     times.push_back(cpu_stop - cpu_start);
     wall.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
     smallest = std::min(smallest, d);
-    c->next = (c->next + s.stride) % n;
+    c->next = (c->next + r.stride) % n;
   }
   state.counters["queries"] = static_cast<double>(c->configs * s.realtime->pairs().size());
   state.counters["min_dist"] = smallest;
@@ -419,10 +444,6 @@ void benchFcl(benchmark::State& state, FclCase* c) {
 
 void registerAll() {
   scenario();  // built here (untimed), so its description lands in the run's context
-  benchmark::RegisterBenchmark("cycle/ssch_realtime", benchSsch, CheckMode::kRealtime)
-      ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("cycle/ssch_plain", benchSsch, CheckMode::kPlain)
-      ->Unit(benchmark::kMicrosecond);
   static std::vector<std::unique_ptr<FclCase>> cases;
   struct Variant {
     const char* name;
@@ -432,16 +453,26 @@ void registerAll() {
   const Variant variants[] = {{"fcl_convex_libccd", false, fcl::GST_LIBCCD},
                               {"fcl_convex_indep", false, fcl::GST_INDEP},
                               {"fcl_mesh_libccd", true, fcl::GST_LIBCCD}};
-  for (const Variant& v : variants) {
-    for (int configs : {2, 10}) {
-      auto c = std::make_unique<FclCase>();
-      c->mesh = v.mesh;
-      c->solver = v.solver;
-      c->configs = configs;
-      const std::string name =
-          std::string("cycle/") + v.name + "/configs:" + std::to_string(configs);
-      benchmark::RegisterBenchmark(name.c_str(), benchFcl, c.get())->Unit(benchmark::kMicrosecond);
-      cases.push_back(std::move(c));
+  for (std::size_t replay = 0; replay < std::size(kTrajectories); ++replay) {
+    const std::string prefix = std::string(kTrajectories[replay]) + "/";
+    benchmark::RegisterBenchmark((prefix + "ssch_realtime").c_str(), benchSsch, replay,
+                                 CheckMode::kRealtime)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark((prefix + "ssch_plain").c_str(), benchSsch, replay,
+                                 CheckMode::kPlain)
+        ->Unit(benchmark::kMicrosecond);
+    for (const Variant& v : variants) {
+      for (int configs : {2, 10}) {
+        auto c = std::make_unique<FclCase>();
+        c->replay = replay;
+        c->mesh = v.mesh;
+        c->solver = v.solver;
+        c->configs = configs;
+        const std::string name = prefix + v.name + "/configs:" + std::to_string(configs);
+        benchmark::RegisterBenchmark(name.c_str(), benchFcl, c.get())
+            ->Unit(benchmark::kMicrosecond);
+        cases.push_back(std::move(c));
+      }
     }
   }
 }
