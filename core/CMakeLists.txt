@@ -14,6 +14,7 @@ add_library(ssch_core
   src/sweep.cpp
   src/checker.cpp
   src/trajectory.cpp
+  src/utf8.cpp
 )
 add_library(ssch::core ALIAS ssch_core)
 target_include_directories(ssch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -17,6 +17,7 @@
 
 #include "oracle/brute_force_distance.hpp"
 #include "oracle/exact_distance.hpp"
+#include "oracle/utf8_decoder.hpp"
 #include "ssch/model_json.hpp"
 #include "support/child_process.hpp"
 #include "support/scratch_dir.hpp"
@@ -194,11 +195,13 @@ class BadInput : public ::testing::TestWithParam<Case> {
   test::ScratchDir root_{"bad_inputs_" + GetParam().name};
 };
 
-bool hasControlCharacter(const std::string& line) {
-  return std::any_of(line.begin(), line.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return u < 0x20 || u == 0x7f;
-  });
+/// A line a terminal shows as it is: no control characters, and well-formed UTF-8 (the tools
+/// escape hostile bytes they quote as \xHH).
+bool readable(const std::string& line) {
+  return oracle::wellFormed(line) && std::none_of(line.begin(), line.end(), [](char c) {
+           const auto u = static_cast<unsigned char>(c);
+           return u < 0x20 || u == 0x7f;
+         });
 }
 
 std::vector<std::string> leftovers(const fs::path& dir) {
@@ -280,7 +283,7 @@ TEST_P(BadInput, Runs) {
     EXPECT_EQ(line.rfind(c.tool + ": ", 0), 0u) << line;
     EXPECT_NE(line.find(named), std::string::npos) << "does not name " << named << ": " << line;
     EXPECT_NE(line.find(c.expect), std::string::npos) << "no '" << c.expect << "' in: " << line;
-    EXPECT_FALSE(hasControlCharacter(line)) << line;
+    EXPECT_TRUE(readable(line)) << line;
     EXPECT_EQ(leftovers(out), std::vector<std::string>{}) << "output left behind";
   } else {
     EXPECT_EQ(run.err, "");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,35 @@ TEST_F(FitCli, FitsHumanoidMeshesIntoAValidModel) {
   }
   // The same body fitted twice is the same (seeded).
   EXPECT_EQ(model.bodies[1].shape.points(), model.bodies[2].shape.points());
+}
+
+// Names are whatever bytes an exporter or a file system holds; the model must be UTF-8 (JSON).
+// A Latin-1 OBJ object name (--split node) and a Latin-1 file name become names with U+FFFD, each
+// with a one-line warning before the fit, and the model reads back.
+TEST_F(FitCli, NamesThatAreNotUtf8AreReplacedWithAWarning) {
+  const fs::path mesh = dir_ / "arm\xE9.obj";  // Latin-1 e-acute
+  {
+    std::ofstream out(mesh);
+    out << "o caf\xE9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n";
+  }
+  const fs::path model_file = dir_ / "model\xFF.json";
+  const test::ChildResult r = run({mesh.string(), "--split", "node", "-o", model_file.string(),
+                                   "--restarts", "10", "--mesh-out", (dir_ / "fitted").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(
+      r.err,
+      "ssch-fit: warning: " + model_file.string().substr(0, model_file.string().size() - 6) +
+          "\\xff.json: the name 'model\\xff' is not valid UTF-8; it becomes 'model\xEF\xBF\xBD'\n"
+          "ssch-fit: warning: " +
+          (dir_ / "arm").string() +
+          "\\xe9.obj: the name 'arm\\xe9_caf\\xe9' is not valid UTF-8; it becomes "
+          "'arm\xEF\xBF\xBD_caf\xEF\xBF\xBD'\n");
+  const Model model = readModel(model_file);
+  EXPECT_EQ(model.name, "model\xEF\xBF\xBD");
+  ASSERT_EQ(model.bodies.size(), 1u);
+  EXPECT_EQ(model.bodies[0].name, "arm\xEF\xBF\xBD_caf\xEF\xBF\xBD");
+  EXPECT_EQ(model.bodies[0].fit["source"], (dir_ / "arm\xEF\xBF\xBD.obj").string());
+  EXPECT_TRUE(fs::exists(dir_ / "fitted" / (model.bodies[0].name + ".obj")));
 }
 
 // Bad mesh files (after a good one, so that nothing may be written for that either) are cases of

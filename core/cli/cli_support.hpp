@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ssch/ssch.hpp"
+#include "ssch/utf8.hpp"
 
 namespace ssch::cli {
 
@@ -61,25 +62,32 @@ inline CLI::Validator finiteAtLeastZero(bool strictly_positive = false) {
 }
 
 /// "PROGRAM: MESSAGE\n" with every control character of the message escaped (\n, \r, \t, \xHH),
-/// so that an error is always exactly one line, even when it quotes hostile input (a JSON name
-/// with a newline, a binary CSV header).
+/// and every byte that is not part of well-formed UTF-8 as \xHH, so that an error is always
+/// exactly one readable line, even when it quotes hostile input (a JSON name with a newline, a
+/// binary CSV header, a Latin-1 file name).
 inline std::string errorLine(const char* program, const std::string& message) {
   static const char* const kHex = "0123456789abcdef";
   std::string line = std::string(program) + ": ";
-  for (const char c : message) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') {
+  for (std::size_t i = 0; i < message.size();) {
+    const std::size_t length = utf8SequenceLength(message, i);
+    if (length > 1) {  // a multi-byte character: kept as it is
+      line.append(message, i, length);
+      i += length;
+      continue;
+    }
+    const auto u = static_cast<unsigned char>(message[i++]);
+    if (u == '\n') {
       line += "\\n";
-    } else if (c == '\r') {
+    } else if (u == '\r') {
       line += "\\r";
-    } else if (c == '\t') {
+    } else if (u == '\t') {
       line += "\\t";
-    } else if (u < 0x20 || u == 0x7f) {
+    } else if (u < 0x20 || u == 0x7f || length == 0) {
       line += "\\x";
       line += kHex[u >> 4];
       line += kHex[u & 15];
     } else {
-      line += c;
+      line += static_cast<char>(u);
     }
   }
   return line + "\n";

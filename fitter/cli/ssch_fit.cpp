@@ -185,7 +185,7 @@ Plan meshPlan(const Settings& settings, const fit::FitConfig& config) {
   const fit::SplitMode mode = splitMode(settings, false);
   Plan plan;
   const std::string stem = std::filesystem::path(settings.output).stem().string();
-  plan.name = stem.empty() ? "model" : stem;
+  plan.name = stem.empty() ? "model" : fit::utf8Name(stem, settings.output, plan.warnings);
   std::set<std::string> names;
   for (const std::string& file : settings.inputs) {
     const fit::LoadedMesh mesh = fit::loadMesh(file, load);
@@ -195,7 +195,7 @@ Plan meshPlan(const Settings& settings, const fit::FitConfig& config) {
     const std::string base = std::filesystem::path(file).stem().string();
     for (fit::MeshPiece& piece : fit::splitMesh(mesh, mode, base)) {
       fit::BodyInput body;
-      body.name = fit::uniqueName(piece.name, names);
+      body.name = fit::uniqueName(fit::utf8Name(piece.name, file, plan.warnings), names);
       body.frame = "world";
       body.source = file;
       body.vertices = std::move(piece.vertices);

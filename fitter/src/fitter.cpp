@@ -11,6 +11,7 @@
 #include "ssch/fit/fit_objective.hpp"
 #include "ssch/fit/initial_guess.hpp"
 #include "ssch/fit/validation.hpp"
+#include "ssch/utf8.hpp"
 #include "ssch/volume.hpp"
 
 namespace ssch::fit {
@@ -309,7 +310,7 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
 
 nlohmann::json fitJson(const FitStats& s) {
   nlohmann::json fit = {
-      {"source", s.source},
+      {"source", replaceInvalidUtf8(s.source)},  // JSON is UTF-8; a path need not be
       {"vertices", s.vertices},
       {"hull_vertices", s.hull_vertices},
       {"points", s.points},
@@ -339,6 +340,15 @@ std::string uniqueName(const std::string& wanted, std::set<std::string>& used) {
   std::string name = base;
   for (int k = 2; used.count(name); ++k) name = base + "_" + std::to_string(k);
   used.insert(name);
+  return name;
+}
+
+std::string utf8Name(const std::string& raw, const std::string& context,
+                     std::vector<std::string>& warnings) {
+  if (firstInvalidUtf8(raw) == std::string_view::npos) return raw;
+  std::string name = replaceInvalidUtf8(raw);
+  warnings.push_back(context + ": the name '" + raw + "' is not valid UTF-8; it becomes '" + name +
+                     "'");
   return name;
 }
 

@@ -4,6 +4,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include <set>
 #include <sstream>
 #include <system_error>
+
+#include "ssch/utf8.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -67,40 +70,13 @@ std::string readText(const std::filesystem::path& file, const std::string& sourc
   return text;
 }
 
-/// The 1-based line of the first byte that is not part of well-formed UTF-8 (RFC 3629: no
-/// overlong forms, no surrogates, nothing above U+10FFFF), or 0 if there is none. XML without an
-/// encoding declaration is UTF-8, and the model JSON that ssch-fit writes must be: a name or
-/// path with such a byte would fail only at the very end, after the fit.
+/// The 1-based line of the first byte that is not part of well-formed UTF-8, or 0 if there is
+/// none. XML without an encoding declaration is UTF-8, and the model JSON that ssch-fit writes
+/// must be: a name or path with such a byte would fail only at the very end, after the fit.
 std::size_t badUtf8Line(const std::string& text) {
-  std::size_t line = 1;
-  for (std::size_t i = 0; i < text.size();) {
-    const auto byte = [&](std::size_t k) {
-      return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u;
-    };
-    const unsigned lead = byte(i);
-    if (lead == '\n') ++line;
-    std::size_t length = 1;
-    unsigned low = 0x80, high = 0xBF;  // the allowed range of the second byte
-    if (lead >= 0xC2 && lead <= 0xDF) {
-      length = 2;
-    } else if (lead >= 0xE0 && lead <= 0xEF) {
-      length = 3;
-      if (lead == 0xE0) low = 0xA0;
-      if (lead == 0xED) high = 0x9F;
-    } else if (lead >= 0xF0 && lead <= 0xF4) {
-      length = 4;
-      if (lead == 0xF0) low = 0x90;
-      if (lead == 0xF4) high = 0x8F;
-    } else if (lead >= 0x80) {
-      return line;
-    }
-    for (std::size_t k = 1; k < length; ++k) {
-      const unsigned next = byte(i + k);
-      if (next < (k == 1 ? low : 0x80) || next > (k == 1 ? high : 0xBF)) return line;
-    }
-    i += length;
-  }
-  return 0;
+  const std::size_t at = firstInvalidUtf8(text);
+  if (at == std::string_view::npos) return 0;
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
 /// What the loader reads from the XML itself: link and joint names in document order (urdfdom's

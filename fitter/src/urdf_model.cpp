@@ -191,7 +191,10 @@ RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
   }
   // Unique names in body order (an element name may repeat a link name).
   std::set<std::string> used;
-  for (BodyInput& body : out.bodies) body.name = uniqueName(body.name, used);
+  for (BodyInput& body : out.bodies) {
+    body.name =
+        uniqueName(utf8Name(body.name, robot.source + ": " + body.source, out.warnings), used);
+  }
   return out;
 }
 

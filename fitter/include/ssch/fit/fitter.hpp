@@ -60,8 +60,8 @@ struct FitOptions {
 };
 
 struct FitStats {
-  std::string source;
-  std::size_t vertices = 0;       ///< distinct vertices (all validated)
+  std::string source;        ///< the input file; the model shows bytes that are not UTF-8 as U+FFFD
+  std::size_t vertices = 0;  ///< distinct vertices (all validated)
   std::size_t hull_vertices = 0;  ///< extreme points, the p*_j of eq. 33
   int dimension = 0;
   int points = 0;                    ///< n used: min(requested n, hull vertices)
@@ -112,6 +112,12 @@ nlohmann::json fitJson(const FitStats& stats);
 
 /// `wanted`, or `wanted_2`, `wanted_3`, ... whichever is not in `used` yet; adds it to `used`.
 std::string uniqueName(const std::string& wanted, std::set<std::string>& used);
+
+/// `raw` if it is well-formed UTF-8 (as JSON and the model need); otherwise `raw` with each bad
+/// byte replaced by U+FFFD, and a warning naming `context` appended to `warnings`. Names from
+/// meshes (OBJ objects, COLLADA nodes) and from file names are whatever bytes an exporter wrote.
+std::string utf8Name(const std::string& raw, const std::string& context,
+                     std::vector<std::string>& warnings);
 
 struct NamedBody {
   std::string name;

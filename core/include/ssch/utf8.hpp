@@ -1,0 +1,25 @@
+// Well-formed UTF-8 (RFC 3629). Every name ssch writes into a model or prints in an error must be
+// UTF-8: JSON requires it, and a terminal shows anything else as garbage. Names from meshes (OBJ
+// object names, COLLADA node names) and from file names are whatever bytes the exporter wrote.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace ssch {
+
+/// The length of the well-formed UTF-8 sequence that starts at text[at], or 0 if the byte there
+/// starts none (a stray continuation byte, an overlong form, a surrogate, a code point above
+/// U+10FFFF, or a sequence cut off by the end of the text). `at` < text.size().
+std::size_t utf8SequenceLength(std::string_view text, std::size_t at);
+
+/// The offset of the first byte that is not part of well-formed UTF-8, or std::string_view::npos.
+std::size_t firstInvalidUtf8(std::string_view text);
+
+/// `text` with every byte that is not part of well-formed UTF-8 replaced by U+FFFD, the
+/// replacement character (one per byte, so that distinct inputs of the same length stay distinct
+/// more often; uniqueness is still the caller's concern).
+std::string replaceInvalidUtf8(std::string_view text);
+
+}  // namespace ssch
