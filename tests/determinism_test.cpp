@@ -1,8 +1,8 @@
 // Determinism (issue 5, sec. 5): the real tools give bit-identical output files for the same
 // input, across runs and across --threads values.
-//   ssch-fit:   the model JSON of humanoid meshes with --threads 1, 2, 3 and 1 again. The only
-//               wall-clock figure in it, each body's fit.seconds, is masked; every other byte
-//               (points, radii, volumes, statistics) must match.
+//   ssch-fit:   the model JSON of humanoid meshes with --threads 1, 2, 3 and 1 again: every byte
+//               (points, radii, volumes, statistics) must match. The one wall-clock figure,
+//               fit.seconds, is left out unless --timings asks for it (checked here too).
 //   ssch-check: CYCLES.csv and the pair table of the hands-approach trajectory, two runs each in
 //               realtime and plain mode (no column there is timed: FLOPs are counted). The checker
 //               is single-threaded and has no --threads option.
@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -43,26 +44,36 @@ class Determinism : public ::testing::Test {
   test::ScratchDir dir_{"determinism_test"};
 };
 
-std::string withoutSeconds(const std::string& json) {
-  static const std::regex seconds("\"seconds\": [-+.0-9eE]+");
-  return std::regex_replace(json, seconds, "\"seconds\": (masked)");
-}
-
 TEST_F(Determinism, FitterModelIsBitIdenticalForAnyThreadCount) {
   const fs::path meshes = dataDir() / "meshes";
+  const auto fit = [&](const char* threads, bool timings) {
+    std::vector<std::string> argv = {SSCH_FIT_EXE,
+                                     (meshes / "arm3.stl").string(),
+                                     (meshes / "hand.obj").string(),
+                                     "-o",
+                                     (dir_ / "model.json").string(),
+                                     "--restarts",
+                                     "30",
+                                     "--threads",
+                                     threads,
+                                     "--quiet"};
+    if (timings) argv.push_back("--timings");
+    return run(argv, "model.json");
+  };
   std::vector<std::string> models;
-  for (const char* threads : {"1", "2", "3", "1"}) {
-    const std::string model = withoutSeconds(
-        run({SSCH_FIT_EXE, (meshes / "arm3.stl").string(), (meshes / "hand.obj").string(), "-o",
-             (dir_ / "model.json").string(), "--restarts", "30", "--threads", threads, "--quiet"},
-            "model.json"));
-    ASSERT_NE(model.find("\"seconds\": (masked)"), std::string::npos);
-    models.push_back(model);
-  }
+  for (const char* threads : {"1", "2", "3", "1"}) models.push_back(fit(threads, false));
   EXPECT_GT(models[0].size(), 1000u);
+  EXPECT_EQ(models[0].find("\"seconds\""), std::string::npos);
   for (std::size_t k = 1; k < models.size(); ++k) {
     EXPECT_EQ(models[k], models[0]) << "run " << k;
   }
+  // --timings adds exactly one "seconds" per body and changes nothing else.
+  static const std::regex seconds(",?\\s*\"seconds\": [-+.0-9eE]+");
+  const std::string timed = fit("2", true);
+  EXPECT_EQ(std::distance(std::sregex_iterator(timed.begin(), timed.end(), seconds),
+                          std::sregex_iterator()),
+            2);
+  EXPECT_EQ(std::regex_replace(timed, seconds, ""), std::regex_replace(models[0], seconds, ""));
 }
 
 TEST_F(Determinism, CheckerCyclesAreBitIdenticalAcrossRuns) {

@@ -1,7 +1,7 @@
 // The committed sample model data/humanoid/model.json is exactly what ssch-fit makes from the
 // URDF and the committed config with the documented command (README, "The sample robot"): the
-// test runs that command and compares the two files byte for byte, except the fit times
-// ("seconds"), which are measurements. Release: ~15 s on 2 cores.
+// test runs that command and compares the two files byte for byte (a model holds no fit times
+// unless --timings asks for them). Release: ~15 s on 2 cores.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -30,11 +29,6 @@ std::string slurp(const fs::path& file) {
   return text.str();
 }
 
-std::string withoutTimes(const std::string& model) {
-  static const std::regex varying("\"seconds\": [0-9.eE+-]+");
-  return std::regex_replace(model, varying, "\"seconds\": 0");
-}
-
 TEST(FitHumanoid, CommittedModelIsReproducedFromTheUrdfAndConfig) {
   const fs::path data = ssch::test::sourceDir() / "data/humanoid";
   const fs::path out =
@@ -50,8 +44,7 @@ TEST(FitHumanoid, CommittedModelIsReproducedFromTheUrdfAndConfig) {
   fs::remove_all(out);
   const std::string committed = slurp(data / "model.json");
   ASSERT_FALSE(committed.empty());
-  EXPECT_NE(fitted.find("\"seconds\": "), std::string::npos);
-  EXPECT_TRUE(withoutTimes(fitted) == withoutTimes(committed))
+  EXPECT_TRUE(fitted == committed)
       << "data/humanoid/model.json is not what ssch-fit makes from the URDF: regenerate it with "
          "the command in README, \"The sample robot\"";
 }

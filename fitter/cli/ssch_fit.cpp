@@ -53,6 +53,7 @@ struct Settings {
   std::string mesh_out;
   bool collada_up_axis = false;
   bool quiet = false;
+  bool timings = false;
   std::string split;  // empty: per link for a URDF, per file for meshes
   bool use_visual = false;
   std::vector<std::string> package_paths;
@@ -258,6 +259,11 @@ int run(const Settings& settings) {
   } else {
     model = fit::fixedBodiesModel(plan.name, bodies);
   }
+  // Wall-clock time is the one figure that differs from run to run; without it a model is
+  // byte-identical for the same input and any --threads (the summary table always shows it).
+  if (!settings.timings) {
+    for (Body& body : model.bodies) body.fit.erase("seconds");
+  }
   if (!settings.mesh_out.empty()) {
     const std::filesystem::path dir(settings.mesh_out);
     std::filesystem::create_directories(dir);
@@ -332,6 +338,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-greedy", no_greedy,
                "no SLP from the greedy start (with --slp-starts 1: the paper's method)");
   app.add_flag("--quiet", s.quiet, "no progress bar and no summary");
+  app.add_flag("--timings", s.timings,
+               "record each body's fit time (fit.seconds) in the model; without it the model is "
+               "byte-identical from run to run");
   app.add_option("--split", s.split,
                  "bodies: per URDF link (default for a URDF), per file or URDF element (default "
                  "for meshes), per node, per mesh")
