@@ -87,4 +87,18 @@ template <typename V, int W>
   }
 }
 
+/// Interleaves the W lanes of a and b: lo = (a0 b0 a1 b1 ...), hi = the same of the upper halves,
+/// so that (lo, hi) hold a0 b0 a1 b1 ... a(W-1) b(W-1) in order (outputs of two maps per point).
+template <typename V, int W>
+[[gnu::always_inline]] inline void interleave(V a, V b, V& lo, V& hi) {
+  if constexpr (W == 2) {
+    lo = __builtin_shufflevector(a, b, 0, 2);
+    hi = __builtin_shufflevector(a, b, 1, 3);
+  } else {
+    static_assert(W == 4);
+    lo = __builtin_shufflevector(a, b, 0, 4, 1, 5);
+    hi = __builtin_shufflevector(a, b, 2, 6, 3, 7);
+  }
+}
+
 }  // namespace ssch::lanes

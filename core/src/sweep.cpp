@@ -172,13 +172,17 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
 namespace {
 
 // The point loop of applySweep in the W lanes of vector type V: W input points at a time, on the
-// raw coordinates (Vec3 is three packed doubles), one map at a time so its entries stay in
-// registers. Eigen's fixed-size 3x3 product on unaligned vectors cost about three times as many
-// instructions, and this loop is most of a real-time cycle's fixed part. A partial last group
-// repeats the last point in its spare lanes (computed and stored again, identically), so every
-// point takes the same path, and every lane evaluates the same expressions in the same order:
-// each output is what the one-point formula rounds to, whatever W and the instruction set.
-// Returns max rho^2 and, with `measure`, max |p - p'|^2 over the overwritten points (eq. 30).
+// raw coordinates (Vec3 is three packed doubles). Eigen's fixed-size 3x3 product on unaligned
+// vectors cost about three times as many instructions, and this loop is most of a real-time
+// cycle's fixed part. One pass applies one map, or both maps of a two-map sweep (circ2, trans2):
+// each input group is then loaded and its rho taken once, and the group's 2 W outputs, which are
+// consecutive in `dst` (point by point, map by map), are interleaved in registers and stored (and,
+// for eq. 30, their old values loaded) with whole-vector moves instead of one coordinate at a time.
+// A partial last group repeats the last point in its spare lanes (computed and stored again,
+// identically), so every point takes the same path, and every lane evaluates the same expressions
+// in the same order: each output is what the one-point formula rounds to, whatever W, the pass
+// structure and the instruction set. Returns max rho^2 and, with `measure`, max |p - p'|^2 over
+// the overwritten points (eq. 30; a maximum, so the order of the points does not matter).
 template <typename V, int W>
 [[gnu::always_inline]] inline void sweepPoints(const JointSweep& s, const double* __restrict in,
                                                std::size_t n, double* __restrict dst, bool measure,
@@ -187,16 +191,48 @@ template <typename V, int W>
   const double ax = s.axis.x(), ay = s.axis.y(), az = s.axis.z();
   V max_rho2 = V{} + 0.0;
   V max_move2 = V{} + 0.0;
-  // Map k over all points; the first pass also takes rho, and with `measure` eq. 30's moves.
-  const auto pass = [&](std::size_t k, auto with_rho, auto with_move) {
-    // The map's entries in locals: stores to `dst` could otherwise alias them for the compiler.
-    const Matrix3& a = s.linear[k];
-    const double a00 = a(0, 0), a01 = a(0, 1), a02 = a(0, 2), a10 = a(1, 0), a11 = a(1, 1),
-                 a12 = a(1, 2), a20 = a(2, 0), a21 = a(2, 1), a22 = a(2, 2);
-    const double tx = s.translation[k].x(), ty = s.translation[k].y(), tz = s.translation[k].z();
+  // eq. 30's move of the W consecutive output points from `first` on (new values nx, ny, nz),
+  // then their store.
+  const auto emit = [&](std::size_t first, V nx, V ny, V nz, auto with_move)
+      __attribute__((always_inline)) {
+    double* o = dst + 3 * first;
+    if constexpr (decltype(with_move)::value) {
+      V old_x, old_y, old_z;
+      lanes::loadPoints<V, W>(o, old_x, old_y, old_z);
+      const V dx = nx - old_x, dy = ny - old_y, dz = nz - old_z;
+      const V d2 = dx * dx + dy * dy + dz * dz;
+      max_move2 = d2 > max_move2 ? d2 : max_move2;
+    }
+    lanes::storePoints<V, W>(o, nx, ny, nz);
+  };
+  // Maps k0 .. k0 + M - 1 (M = 1 or 2) over all points; the pass of map 0 also takes rho, and
+  // with `measure` every pass takes eq. 30's moves of the outputs it overwrites.
+  const auto pass = [&](std::size_t k0, auto maps, auto with_rho, auto with_move)
+      __attribute__((always_inline)) {
+    constexpr int M = decltype(maps)::value;
+    // The maps' entries in locals: stores to `dst` could otherwise alias them for the compiler.
+    struct Map {
+      double a00, a01, a02, a10, a11, a12, a20, a21, a22, tx, ty, tz;
+    };
+    const auto load = [&](std::size_t k) {
+      const Matrix3& a = s.linear[k];
+      const Vec3& t = s.translation[k];
+      return Map{a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2),
+                 a(2, 0), a(2, 1), a(2, 2), t.x(),   t.y(),   t.z()};
+    };
+    const Map f = load(k0);
+    [[maybe_unused]] const Map g = load(M == 2 ? k0 + 1 : k0);
+    const auto apply =
+        [](const Map& c, V x, V y, V z, V& ox, V& oy, V& oz) __attribute__((always_inline)) {
+      ox = c.a00 * x + c.a01 * y + c.a02 * z + c.tx;
+      oy = c.a10 * x + c.a11 * y + c.a12 * z + c.ty;
+      oz = c.a20 * x + c.a21 * y + c.a22 * z + c.tz;
+    };
+    // This pass writes every output of its points: a group's W M outputs are consecutive.
+    const bool whole = static_cast<std::size_t>(M) == m;
     // One group of W points: `at` their indices, `full` when they are l .. l + W - 1 (n - l >= W),
-    // which loads and, for one map, stores them with whole-vector moves (lanes.hpp).
-    const auto group = [&](std::size_t l, bool full) {
+    // which loads them, and stores their outputs when the pass is whole, with whole-vector moves.
+    const auto group = [&](std::size_t l, bool full) __attribute__((always_inline)) {
       std::size_t at[W];
       V x, y, z;
       for (int j = 0; j < W; ++j) at[j] = std::min(l + j, n - 1);
@@ -216,34 +252,42 @@ template <typename V, int W>
         const V r2 = ux * ux + uy * uy + uz * uz;
         max_rho2 = r2 > max_rho2 ? r2 : max_rho2;
       }
-      const V ox = a00 * x + a01 * y + a02 * z + tx;
-      const V oy = a10 * x + a11 * y + a12 * z + ty;
-      const V oz = a20 * x + a21 * y + a22 * z + tz;
-      const bool packed = full && m == 1;          // the W outputs are consecutive points
-      if constexpr (decltype(with_move)::value) {  // eq. 30: moves since the last cycle
-        V old_x, old_y, old_z;
-        if (packed) {
-          lanes::loadPoints<V, W>(dst + 3 * l, old_x, old_y, old_z);
+      V o[M][3];
+      apply(f, x, y, z, o[0][0], o[0][1], o[0][2]);
+      if constexpr (M == 2) apply(g, x, y, z, o[1][0], o[1][1], o[1][2]);
+      if (full && whole) {
+        if constexpr (M == 1) {
+          emit(l, o[0][0], o[0][1], o[0][2], with_move);
         } else {
-          for (int j = 0; j < W; ++j) {
-            const double* o = dst + 3 * (at[j] * m + k);
-            old_x[j] = o[0];
-            old_y[j] = o[1];
-            old_z[j] = o[2];
-          }
+          V lo[3], hi[3];  // outputs 0 .. W - 1 and W .. 2 W - 1 of the group
+          for (int c = 0; c < 3; ++c) lanes::interleave<V, W>(o[0][c], o[1][c], lo[c], hi[c]);
+          emit(l * m, lo[0], lo[1], lo[2], with_move);
+          emit(l * m + W, hi[0], hi[1], hi[2], with_move);
         }
-        const V dx = ox - old_x, dy = oy - old_y, dz = oz - old_z;
-        const V d2 = dx * dx + dy * dy + dz * dz;
-        max_move2 = d2 > max_move2 ? d2 : max_move2;
+        return;
       }
-      if (packed) {
-        lanes::storePoints<V, W>(dst + 3 * l, ox, oy, oz);
-      } else {
+      // One output point at a time; every old value is read before any is overwritten, since
+      // the spare lanes of a partial group write the last point's outputs again.
+      if constexpr (decltype(with_move)::value) {
+        for (int q = 0; q < M; ++q) {
+          V old_x, old_y, old_z;
+          for (int j = 0; j < W; ++j) {
+            const double* old = dst + 3 * (at[j] * m + k0 + q);
+            old_x[j] = old[0];
+            old_y[j] = old[1];
+            old_z[j] = old[2];
+          }
+          const V dx = o[q][0] - old_x, dy = o[q][1] - old_y, dz = o[q][2] - old_z;
+          const V d2 = dx * dx + dy * dy + dz * dz;
+          max_move2 = d2 > max_move2 ? d2 : max_move2;
+        }
+      }
+      for (int q = 0; q < M; ++q) {
         for (int j = 0; j < W; ++j) {
-          double* o = dst + 3 * (at[j] * m + k);
-          o[0] = ox[j];
-          o[1] = oy[j];
-          o[2] = oz[j];
+          double* out = dst + 3 * (at[j] * m + k0 + q);
+          out[0] = o[q][0][j];
+          out[1] = o[q][1][j];
+          out[2] = o[q][2][j];
         }
       }
     };
@@ -251,9 +295,14 @@ template <typename V, int W>
     for (; l + W <= n; l += W) group(l, true);
     if (l < n) group(l, false);
   };
-  const auto all = [&](auto with_move) {
-    pass(0, std::true_type{}, with_move);
-    for (std::size_t k = 1; k < m; ++k) pass(k, std::false_type{}, with_move);
+  const auto all = [&](auto with_move) __attribute__((always_inline)) {
+    using One = std::integral_constant<int, 1>;
+    if (m == 2) {
+      pass(0, std::integral_constant<int, 2>{}, std::true_type{}, with_move);
+      return;
+    }
+    pass(0, One{}, std::true_type{}, with_move);
+    for (std::size_t k = 1; k < m; ++k) pass(k, One{}, std::false_type{}, with_move);
   };
   if (measure) {
     all(std::true_type{});
