@@ -97,30 +97,13 @@ __attribute__((target("avx2"))) std::size_t supportIndexAvx2(std::span<const Vec
   return scanSupport<Quad, 4>(points.data()->data(), points.size(), direction.x(), direction.y(),
                               direction.z());
 }
-
-bool hasAvx2() {
-  static const bool avx2 = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return avx2;
-}
 #else
 std::size_t supportIndexAvx2(std::span<const Vec3> points, const Vec3& direction) {
   return supportIndexBaseline(points, direction);
 }
-
-bool hasAvx2() {
-  return false;
-}
 #endif
 
 }  // namespace detail
-
-std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction) {
-  return detail::hasAvx2() ? detail::supportIndexAvx2(points, direction)
-                           : detail::supportIndexBaseline(points, direction);
-}
 
 Vec3 supportPoint(const SschView& ssch, const Vec3& direction) {
   const Vec3& p = ssch.points[supportIndex(ssch.points, direction)];

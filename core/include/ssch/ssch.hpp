@@ -51,19 +51,33 @@ class Ssch {
   double radius_ = 0.0;
 };
 
-/// Index of the generating point maximising p . direction (ties: the lowest index).
-/// The support point of V(r; P) in a unit direction n is p[supportIndex(P, n)] + r n (eq. 32).
-std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction);
-
 namespace detail {
 /// The two implementations supportIndex chooses from (exposed for the test that compares them):
 /// two-lane SSE2 code, the x86-64 baseline, and four-lane AVX2 code, which supportIndex uses when
-/// hasAvx2(). Both return exactly what the single scan above returns; supportIndexAvx2 must only
-/// be called when hasAvx2() (elsewhere than on x86-64 it is the baseline).
+/// hasAvx2(). Both return exactly what a single scan returns (supportIndex, below);
+/// supportIndexAvx2 must only be called when hasAvx2() (elsewhere than on x86-64 it is the
+/// baseline).
 std::size_t supportIndexBaseline(std::span<const Vec3> points, const Vec3& direction);
 std::size_t supportIndexAvx2(std::span<const Vec3> points, const Vec3& direction);
-bool hasAvx2();
+
+/// Whether the CPU has AVX2. A load and a test: libgcc's constructor fills in the CPU model
+/// before any other static initializer runs, so no initialization or guard is needed here.
+inline bool hasAvx2() {
+#if defined(__x86_64__)
+  return __builtin_cpu_supports("avx2") != 0;
+#else
+  return false;
+#endif
+}
 }  // namespace detail
+
+/// Index of the generating point maximising p . direction (ties: the lowest index).
+/// The support point of V(r; P) in a unit direction n is p[supportIndex(P, n)] + r n (eq. 32).
+/// Inline: GJK calls it twice per iteration, and the choice is one flag test.
+inline std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction) {
+  return detail::hasAvx2() ? detail::supportIndexAvx2(points, direction)
+                           : detail::supportIndexBaseline(points, direction);
+}
 
 /// Support point of the SSCH in `direction` (need not be unit; zero gives the point itself).
 Vec3 supportPoint(const SschView& ssch, const Vec3& direction);
