@@ -215,18 +215,22 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
   swept_ = true;
 }
 
-bool Checker::stepPair(int p, std::uint64_t& remaining, CycleResult& result) {
+// Inlined into runRealtime's two loops: it runs a few hundred times per cycle, and a call of its
+// own cost about a fifth of its instructions (callgrind).
+[[gnu::always_inline]] inline bool Checker::stepPair(int p, std::uint64_t& remaining,
+                                                     CycleResult& result) {
+  GjkState& state = states_[p];
+  const bool begun = begun_[p] == cycle_number_;
+  // The step's worst case must fit what is left of the budget.
+  if ((begun ? worst_iteration_[p] : worst_begin_[p]) > remaining) return false;
   const BodyPair& pair = pairs_[p];
   const SschView a = sweptVolume(pair.volume_a);
   const SschView b = sweptVolume(pair.volume_b);
-  GjkState& state = states_[p];
-  const std::uint64_t before = begun_[p] == cycle_number_ ? state.flops : 0;
-  if (begun_[p] != cycle_number_) {
-    if (worst_begin_[p] > remaining) return false;
+  const std::uint64_t before = begun ? state.flops : 0;
+  if (!begun) {
     gjkBegin(state, a, b, volumes_[pair.volume_a].norm_bound, volumes_[pair.volume_b].norm_bound);
     begun_[p] = cycle_number_;
   } else {
-    if (worst_iteration_[p] > remaining) return false;
     gjkIterate(state, a, b, settings_.gjk);
     ++result.gjk_iterations;
   }
@@ -287,7 +291,7 @@ void Checker::runRealtime(CycleResult& result) {
   std::size_t idle = 0;
   while (idle < pairs_.size()) {
     const std::size_t p = round_robin_;
-    round_robin_ = (round_robin_ + 1) % pairs_.size();
+    round_robin_ = p + 1 == pairs_.size() ? 0 : p + 1;
     if (converged(p)) {
       ++idle;
       continue;

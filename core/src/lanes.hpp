@@ -87,6 +87,25 @@ template <typename V, int W>
   }
 }
 
+/// out = v with neighbouring lanes swapped (lane j of out is lane j ^ 1 of v), W = 2 or 4.
+/// (Results by reference: returning a 32-byte vector from a function without the AVX target
+/// would change the ABI.)
+template <typename V, int W>
+[[gnu::always_inline]] inline void swapNeighbours(const V& v, V& out) {
+  if constexpr (W == 2) {
+    out = __builtin_shufflevector(v, v, 1, 0);
+  } else {
+    static_assert(W == 4);
+    out = __builtin_shufflevector(v, v, 1, 0, 3, 2);
+  }
+}
+
+/// out = v with its two halves swapped (lane j of out is lane j ^ 2 of v), for four lanes.
+template <typename V>
+[[gnu::always_inline]] inline void swapHalves(const V& v, V& out) {
+  out = __builtin_shufflevector(v, v, 2, 3, 0, 1);
+}
+
 /// Interleaves the W lanes of a and b: lo = (a0 b0 a1 b1 ...), hi = the same of the upper halves,
 /// so that (lo, hi) hold a0 b0 a1 b1 ... a(W-1) b(W-1) in order (outputs of two maps per point).
 template <typename V, int W>

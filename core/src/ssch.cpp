@@ -70,12 +70,26 @@ template <typename V, int W>
     }
     scan(x, y, z);
   }
-  int winner = 0;
-  for (int j = 1; j < W; ++j) {
-    if (best[j] > best[winner] || (best[j] == best[winner] && best_index[j] < best_index[winner]))
-      winner = j;
+  // The lanes merged in registers (a scalar loop over them cost a fifth of a typical scan): the
+  // largest value in every lane, then the lowest index among the lanes that hold it. Exact
+  // comparisons, so this is the single scan's choice.
+  const V none = V{} + std::numeric_limits<double>::infinity();
+  V top = best;
+  V other;
+  if constexpr (W == 4) {
+    lanes::swapHalves(top, other);
+    top = other > top ? other : top;
   }
-  return static_cast<std::size_t>(best_index[winner]);
+  lanes::swapNeighbours<V, W>(top, other);
+  top = other > top ? other : top;
+  V lowest = best == top ? best_index : none;
+  if constexpr (W == 4) {
+    lanes::swapHalves(lowest, other);
+    lowest = other < lowest ? other : lowest;
+  }
+  lanes::swapNeighbours<V, W>(lowest, other);
+  lowest = other < lowest ? other : lowest;
+  return static_cast<std::size_t>(lowest[0]);
 }
 
 }  // namespace
