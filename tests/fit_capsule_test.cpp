@@ -9,12 +9,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "oracle/capsule.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/mesh_loader.hpp"
+#include "ssch/fit/primitive_mesh.hpp"
 #include "ssch/fit/validation.hpp"
 #include "support/source_dir.hpp"
 #include "test_random.hpp"
@@ -79,16 +82,19 @@ TEST(CapsuleOracle, RecoversCapsulesAndBeatsThePcaCapsule) {
   }
 }
 
+Eigen::Matrix3d randomRotation(Random& random) {
+  return Eigen::Quaterniond(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
+                            random.uniform(-1, 1))
+      .normalized()
+      .toRotationMatrix();
+}
+
 /// Test clouds: boxes, ellipsoid surfaces and rods of random proportions and orientations.
 std::vector<std::vector<Vec3>> clouds(int count, std::uint64_t seed) {
   Random random(seed);
   std::vector<std::vector<Vec3>> out;
   for (int c = 0; c < count; ++c) {
-    const Eigen::Matrix3d rotation =
-        Eigen::Quaterniond(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
-                           random.uniform(-1, 1))
-            .normalized()
-            .toRotationMatrix();
+    const Eigen::Matrix3d rotation = randomRotation(random);
     const Vec3 axes(random.uniform(0.02, 0.3), random.uniform(0.02, 0.1),
                     random.uniform(0.02, 0.1));
     std::vector<Vec3> cloud;
@@ -110,27 +116,108 @@ std::vector<std::vector<Vec3>> humanoidMeshes() {
   return out;
 }
 
-TEST(FitAgainstOptimalCapsule, NeverLargerAtTwoPointsAndAbove) {
-  std::vector<std::vector<Vec3>> bodies = clouds(6, 23);
-  for (std::vector<Vec3>& mesh : humanoidMeshes()) bodies.push_back(std::move(mesh));
-  ASSERT_GE(bodies.size(), 6u);
+/// The fit at each n of `ns` on `vertices` is at most the optimal capsule (within 1e-6, the two
+/// optimizers' tolerances), at most the fit at n = 2 for n >= 3 (the fewer-points start; within
+/// 1e-12, the exact validation's rounding-level raise of r) and contains every vertex exactly;
+/// returns the largest fitted volume over the capsule's.
+double worstAgainstCapsule(const std::vector<Vec3>& vertices, std::initializer_list<int> ns,
+                           const std::string& label, FitOptions options = {}) {
+  const BodyPoints body = prepareBody(vertices, label);
+  const double capsule = oracle::optimalCapsule(vertices).volume();
+  double two = 0.0;
   double worst = 0.0;
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const BodyPoints body = prepareBody(bodies[k], "body");
-    const double capsule = oracle::optimalCapsule(bodies[k]).volume();
-    for (int n : {2, 3, 4}) {
-      FitOptions options;
-      options.points = n;
-      options.restarts = 50;
-      options.threads = 2;
-      const FittedBody fit = fitBody(body, "body", options);
-      EXPECT_LE(fit.stats.volume, capsule * (1 + 1e-9)) << "body " << k << " n = " << n;
-      EXPECT_EQ(validateExact(fit.shape.points(), fit.shape.radius(), bodies[k]).violations, 0u);
-      if (n == 2) worst = std::max(worst, fit.stats.volume / capsule);
-    }
+  for (int n : ns) {  // 2 first
+    options.points = n;
+    const FittedBody fit = fitBody(body, label, options);
+    if (n == 2) two = fit.stats.volume;
+    EXPECT_LE(fit.stats.volume, capsule * (1 + 1e-6)) << label << " n = " << n;
+    EXPECT_LE(fit.stats.volume, two * (1 + 1e-12)) << label << " n = " << n;
+    EXPECT_EQ(validateExact(fit.shape.points(), fit.shape.radius(), vertices).violations, 0u)
+        << label << " n = " << n;
+    worst = std::max(worst, fit.stats.volume / capsule);
   }
-  std::printf("%zu bodies: largest fitted volume / optimal capsule at n = 2: %.9f\n", bodies.size(),
+  return worst;
+}
+
+FitOptions quickOptions() {
+  FitOptions options;
+  options.restarts = 50;
+  options.threads = 2;
+  return options;
+}
+
+TEST(FitAgainstOptimalCapsule, NeverLargerAtTwoPointsAndAbove) {
+  double worst = 0.0;
+  int k = 0;
+  for (const std::vector<Vec3>& cloud : clouds(6, 23)) {  // 120 points each; n = 8 on one
+    const std::string label = "cloud " + std::to_string(k);
+    worst =
+        std::max(worst, k++ < 1 ? worstAgainstCapsule(cloud, {2, 3, 4, 8}, label, quickOptions())
+                                : worstAgainstCapsule(cloud, {2, 3, 4}, label, quickOptions()));
+  }
+  const std::vector<std::vector<Vec3>> meshes = humanoidMeshes();  // 72 to 1352 hull vertices
+  ASSERT_FALSE(meshes.empty());
+  for (const std::vector<Vec3>& mesh : meshes) {
+    worst = std::max(
+        worst, worstAgainstCapsule(mesh, {2, 3, 4}, "mesh " + std::to_string(k++), quickOptions()));
+  }
+  std::printf("%d bodies: largest fitted volume / optimal capsule at n = 2, 3, 4, 8: %.9f\n", k,
               worst);
+}
+
+/// Cubes: ur5's ee_link (a 1 cm cube, 8 corners) once fitted 3.08% above the optimal capsule at
+/// n = 2: the SLP from random picks of two corners ends at the circumscribed sphere (2.7207 x the
+/// cube; a local minimum: along a space diagonal any capsule is larger), while the optimal
+/// capsule lies along a face normal (2.6395 x the cube, length 0.381, radius 0.772 x the side).
+/// Also rotated, slightly unequal and jittered cubes.
+TEST(FitAgainstOptimalCapsule, NeverLargerOnCubes) {
+  std::vector<std::vector<Vec3>> cubes{boxVertices(Vec3(0.01, 0.01, 0.01))};
+  Random random(41);
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Matrix3d rotation = randomRotation(random);
+    const Vec3 sides(random.uniform(0.95, 1.05), random.uniform(0.95, 1.05),
+                     random.uniform(0.95, 1.05));
+    std::vector<Vec3> cube;
+    for (const Vec3& corner : boxVertices(0.2 * sides)) {
+      cube.push_back(rotation * corner + random.inBox(k % 2 ? 1e-4 : 0.0) + Vec3(0.3, -0.1, 0.2));
+    }
+    cubes.push_back(std::move(cube));
+  }
+  double worst = 0.0;
+  for (std::size_t k = 0; k < cubes.size(); ++k) {
+    worst = std::max(worst, worstAgainstCapsule(cubes[k], {2, 3, 4, 8}, "cube " + std::to_string(k),
+                                                quickOptions()));
+  }
+  std::printf("%zu cubes: largest fitted volume / optimal capsule at n = 2, 3, 4, 8: %.9f\n",
+              cubes.size(), worst);
+}
+
+/// The ee_link cube as the benchmark fits it (1000 restarts, one thread) from the random and
+/// greedy starts only: ends at the circumscribed sphere, 3.08% above the optimal capsule (the
+/// defect, shown so the test below is known to detect it); with the fewer-points start (the
+/// sphere, n = 1, doubled), the SLP leaves the sphere along a face normal and reaches the optimal
+/// capsule, without the box starts.
+TEST(FitAgainstOptimalCapsule, SphereStartReachesTheCubesCapsule) {
+  const std::vector<Vec3> cube = boxVertices(Vec3(0.01, 0.01, 0.01));
+  const BodyPoints body = prepareBody(cube, "ee_link");
+  const double capsule = oracle::optimalCapsule(cube).volume();
+  const double sphere = 4.0 / 3.0 * std::numbers::pi * std::pow(0.005 * std::sqrt(3.0), 3);
+  FitOptions options;
+  options.points = 2;
+  options.threads = 1;
+  options.box_starts = false;
+  options.capsule_start = false;
+  const double random_only = fitBody(body, "ee_link", options).stats.volume;
+  EXPECT_NEAR(random_only / sphere, 1.0, 1e-9);
+  EXPECT_GT(random_only, 1.03 * capsule);
+  options.capsule_start = true;
+  const FittedBody fit = fitBody(body, "ee_link", options);
+  EXPECT_EQ(fit.stats.best_start, "sphere");
+  EXPECT_LE(fit.stats.volume, capsule * (1 + 1e-6));
+  std::printf(
+      "ee_link at n = 2 / optimal capsule: %.9f from random picks, %.9f with the sphere "
+      "start\n",
+      random_only / capsule, fit.stats.volume / capsule);
 }
 
 }  // namespace

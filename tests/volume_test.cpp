@@ -39,6 +39,20 @@ TEST(Volume, CapsuleWithRedundantCollinearPoints) {
   expectRelative(m.area, 2 * kPi * r * length + 4 * kPi * r * r);
 }
 
+TEST(Volume, SteinerVolumeAtOtherRadiiIsMeasuresVolume) {
+  // steinerVolume(hull measures, r) is what measure() returns at r, bit for bit (the fitter
+  // evaluates many radii per hull with it), against a closed form too: the swept unit cube,
+  // 1 + 6 r + 3 pi r^2 + 4/3 pi r^3.
+  std::vector<Vec3> cube;
+  for (int i = 0; i < 8; ++i) cube.emplace_back(i & 1, i >> 1 & 1, i >> 2 & 1);
+  const SschMeasures hull = measure({cube, 0.0});
+  for (double r : {0.0, 1e-9, 0.01, 0.37, 2.5, 1e3}) {
+    EXPECT_EQ(steinerVolume(hull, r), measure({cube, r}).volume) << r;
+    expectRelative(steinerVolume(hull, r),
+                   1 + 6 * r + 3 * kPi * r * r + 4.0 / 3.0 * kPi * r * r * r);
+  }
+}
+
 TEST(Volume, SphereSweptBox) {
   const double a = 0.4, b = 0.9, c = 1.3, r = 0.15;
   std::vector<Vec3> points;

@@ -135,6 +135,11 @@ HullMeasures hullMeasures(const ConvexHull& hull) {
 
 }  // namespace
 
+double steinerVolume(const SschMeasures& hull, double r) {
+  return hull.hull_volume +
+         r * (hull.hull_area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
+}
+
 SschMeasures measure(const SschView& ssch) {
   const ConvexHull convex = convexHull(ssch.points);
   const HullMeasures hull = hullMeasures(convex);
@@ -144,8 +149,7 @@ SschMeasures measure(const SschView& ssch) {
   m.hull_volume = hull.volume;
   m.hull_area = hull.area;
   m.mean_curvature = hull.mean_curvature;
-  m.volume = hull.volume +
-             r * (hull.area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
+  m.volume = steinerVolume(m, r);
   m.area = hull.area + r * (2.0 * hull.mean_curvature + r * 4.0 * std::numbers::pi);
   return m;
 }

@@ -1,7 +1,6 @@
 #include "ssch/fit/fit_objective.hpp"
 
 #include <algorithm>
-#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -9,24 +8,6 @@
 #include "ssch/support_mesh.hpp"
 
 namespace ssch::fit {
-
-double steinerVolume(const SschMeasures& hull, double r) {
-  // The expression of ssch::measure (volume.cpp); keep the two in step.
-  return hull.hull_volume +
-         r * (hull.hull_area + r * (hull.mean_curvature + r * (4.0 / 3.0) * std::numbers::pi));
-}
-
-double guardedVolume(std::span<const Vec3> points, double r) {
-  double length = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    for (std::size_t j = i + 1; j < points.size(); ++j) {
-      length = std::max(length, (points[i] - points[j]).norm());
-    }
-  }
-  const double capsule =
-      std::numbers::pi * r * r * (length + 4.0 / 3.0 * r);  // the capsule of the farthest pair
-  return std::max(measure({points, r}).volume, capsule);
-}
 
 FitObjective::FitObjective(std::vector<Vec3> targets, VolumeMode mode)
     : targets_(std::move(targets)), mode_(mode) {
@@ -46,7 +27,7 @@ double FitObjective::radius(std::span<const Vec3> points) const {
 
 double FitObjective::volume(std::span<const Vec3> points, double r) const {
   if (mode_ == VolumeMode::kSupportGrid) return enclosedVolume(supportMesh({points, r}));  // eq. 32
-  return guardedVolume(points, r);
+  return measure({points, r}).volume;
 }
 
 double FitObjective::objective(std::span<const Vec3> points) const {

@@ -143,27 +143,63 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
   return {results[best], guesses[best], initial_volume, static_cast<int>(guesses.size())};
 }
 
-/// The capsule start for n >= 3 (an extension of the paper): the best fit at n = 2, with its two
-/// end points repeated to n points (exact copies, so conv P is exactly the segment: points
-/// spaced along it would be collinear only up to rounding). The start has the
-/// capsule's volume and the fit at n can only be smaller: it is never worse than the fitter's own
-/// capsule (which the tests compare with an independently computed optimal capsule).
-InitialGuess capsuleStart(const FitObjective& objective, const FitOptions& options, int n) {
-  const Search capsule = searchPoints(objective, options, 2, {}, [](double) {});
-  const Vec3 a = capsule.best.points[0];
-  const Vec3 b = capsule.best.points[1];
-  InitialGuess guess;
-  guess.restart = kCapsuleStart;
-  guess.points = {a, b};
-  for (int k = 2; k < n; ++k) guess.points.push_back(k % 2 ? b : a);
-  guess.radius = objective.radius(guess.points);
-  guess.volume = objective.volume(guess.points, guess.radius);
-  return guess;
+Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
+                  const std::function<void(double)>& report);
+
+/// The starts from fewer points (an extension of the paper): the best fit at m = 1 (the sphere)
+/// for n = 2, at m = 2 (the capsule) for n >= 3, found by the same search as fitBody at m, with
+/// its points repeated to n (exact copies, so conv P is exactly that point or segment: points
+/// spaced along a segment would be collinear only up to rounding). The start has that fit's
+/// volume and the local optimizers only descend (searchPoints), so the fit at n is never larger
+/// than the fitter's own sphere and capsule: fit(n >= 3) <= fit(2) <= fit(1), by construction.
+/// At n = 2 the sphere's centre is also split into a short segment (1e-3 x the scale) along each
+/// principal axis: at two coincident points the distance gradients all go to one of them, so the
+/// LP sees no way to stretch the sphere symmetrically and the SLP stays there. Measured: random
+/// picks of two corners of ur5's ee_link (a cube) end at its circumscribed sphere, 3.08% above the
+/// optimal capsule, and so does the doubled sphere; the split one reaches the optimal capsule
+/// (fit_capsule_test). Without the capsule start, 3 of 48 robot links came out above the optimal
+/// capsule at n = 3.
+std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
+                                            const FitOptions& options, int n) {
+  const int m = n == 2 ? 1 : 2;
+  const Search fewer = bestSearch(objective, options, m, [](double) {});
+  std::vector<std::vector<Vec3>> starts{fewer.best.points};
+  for (int k = m; k < n; ++k) starts.front().push_back(fewer.best.points[k % m]);
+  if (n == 2) {
+    const Eigen::Matrix3d axes = principalAxes(objective.targets());
+    const double half = 1e-3 * objective.scale();
+    for (int k = 2; k >= 0; --k) {  // the longest axis first
+      const Vec3 offset = half * axes.row(k).transpose();
+      starts.push_back({fewer.best.points[0] - offset, fewer.best.points[0] + offset});
+    }
+  }
+  std::vector<InitialGuess> guesses;
+  for (std::vector<Vec3>& points : starts) {
+    InitialGuess guess;
+    guess.restart = kCapsuleStart;
+    guess.points = std::move(points);
+    guess.radius = objective.radius(guess.points);
+    guess.volume = objective.volume(guess.points, guess.radius);
+    guesses.push_back(std::move(guess));
+  }
+  return guesses;
 }
 
-std::string startName(int restart) {
+/// The best of the local optimizations at n points from every start the options choose: the
+/// random, greedy, fewer-points and box starts.
+Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
+                  const std::function<void(double)>& report) {
+  std::vector<InitialGuess> extra;
+  if (n >= 2 && options.capsule_start) extra = fewerPointsStarts(objective, options, n);
+  if (options.box_starts) {
+    for (InitialGuess& guess : boxStarts(objective, n)) extra.push_back(std::move(guess));
+  }
+  return searchPoints(objective, options, n, std::move(extra), report);
+}
+
+std::string startName(int restart, int n) {
   if (restart == kGreedyStart) return "greedy";
-  if (restart == kCapsuleStart) return "capsule";
+  if (restart == kCapsuleStart) return n == 2 ? "sphere" : "capsule";
   if (restart <= kBoxStart) {
     static const char* const frames[kBoxFrames] = {"box obb", "box pca", "box axes"};
     return frames[kBoxStart - restart];
@@ -202,16 +238,11 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
     radius = objective.radius(points);
     stats.initial_volume = objective.volume(points, radius);
   } else {
-    std::vector<InitialGuess> extra;
-    if (n >= 3 && options.capsule_start) extra.push_back(capsuleStart(objective, options, n));
-    if (options.box_starts) {
-      for (InitialGuess& guess : boxStarts(objective, n)) extra.push_back(std::move(guess));
-    }
-    const Search search = searchPoints(objective, options, n, std::move(extra), report);
+    const Search search = bestSearch(objective, options, n, report);
     stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);
     stats.initial_volume = search.initial_volume;
-    stats.best_start = startName(search.start.restart);
+    stats.best_start = startName(search.start.restart, n);
     stats.slp_iterations = search.best.iterations;
     stats.slp_converged = search.best.converged;
     points = search.best.points;
@@ -228,7 +259,7 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
 
   stats.points = static_cast<int>(points.size());
   stats.radius = radius;
-  stats.volume = guardedVolume(points, radius);
+  stats.volume = measure({points, radius}).volume;
   if (body.hull_volume > 0.0) stats.volume_ratio = stats.volume / body.hull_volume;
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report(1.0);

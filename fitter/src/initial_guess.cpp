@@ -108,17 +108,6 @@ Eigen::Matrix3d obbAxes(std::span<const Vec3> targets) {
   return axes;
 }
 
-/// Rows: the principal axes of the targets (eigenvectors of their covariance).
-Eigen::Matrix3d principalAxes(std::span<const Vec3> targets) {
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& p : targets) mean += p;
-  mean /= static_cast<double>(targets.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : targets) covariance += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  return solver.eigenvectors().transpose();
-}
-
 /// The start of boxStarts in the frame whose rows are `axes` (orthonormal).
 std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes, int n) {
   Vec3 lo = Vec3::Constant(kInf);
@@ -150,6 +139,16 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
 }
 
 }  // namespace
+
+Eigen::Matrix3d principalAxes(std::span<const Vec3> targets) {
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : targets) mean += p;
+  mean /= static_cast<double>(targets.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : targets) covariance += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  return solver.eigenvectors().transpose();
+}
 
 std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points) {
   const std::span<const Vec3> targets = objective.targets();

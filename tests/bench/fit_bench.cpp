@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -56,6 +57,7 @@ struct Row {
   std::size_t violations = 0;  ///< points found outside before the size was raised
   double max_excess = 0.0;     ///< by how much it was raised
   std::string best_start;      ///< SSCH: the winning start
+  double cpu_seconds = 0.0;    ///< SSCH: process CPU time of the fit (std::clock), 0 for baselines
 };
 
 std::string csvField(const std::string& s) {
@@ -73,12 +75,12 @@ std::string csvLine(const Row& r) {
                 r.method.c_str(), r.n, r.restarts, r.volume, r.volume / b.points.hull_volume,
                 r.seconds, r.iterations, r.violations, r.max_excess);
   return csvField(b.robot) + "," + csvField(b.link) + "," + csvField(b.source) + "," + numbers +
-         "," + csvField(r.best_start) + "\n";
+         "," + csvField(r.best_start) + "," + std::to_string(r.cpu_seconds) + "\n";
 }
 
 constexpr const char* kHeader =
     "robot,link,source,vertices,hull_vertices,hull_volume,method,n,restarts,volume,ratio,"
-    "seconds,iterations,violations,max_excess,best_start\n";
+    "seconds,iterations,violations,max_excess,best_start,cpu_seconds\n";
 
 double secondsOf(const std::function<void()>& work) {
   const auto start = std::chrono::steady_clock::now();
@@ -200,7 +202,10 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.threads = threads;
     o.optimizer = optimizer;
+    // With --threads 1 the fit runs on this thread alone: the process's CPU time is the body's.
+    const std::clock_t cpu_start = std::clock();
     const fit::FittedBody f = fit::fitBody(body.points, body.robot + "/" + body.link, o);
+    const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const Row row{&body,
                   fit::optimizerName(optimizer),
                   n,
@@ -210,10 +215,11 @@ int main(int argc, char** argv) {
                   f.stats.slp_iterations,
                   f.stats.violations,
                   f.stats.max_excess,
-                  f.stats.best_start};
-    std::printf("  %-8s n=%d vol/hull %.4f %7.2f s (%d it, %s)\n", row.method.c_str(), n,
-                row.volume / body.points.hull_volume, row.seconds, row.iterations,
-                row.best_start.c_str());
+                  f.stats.best_start,
+                  cpu};
+    std::printf("  %-8s n=%d vol/hull %.4f %7.2f s, CPU %.2f s (%d it, %s)\n", row.method.c_str(),
+                n, row.volume / body.points.hull_volume, row.seconds, row.cpu_seconds,
+                row.iterations, row.best_start.c_str());
     std::fflush(stdout);
     csv += csvLine(row);
   };

@@ -25,6 +25,12 @@ struct SschMeasures {
 /// evaluated in double precision.
 SschMeasures measure(const SschView& ssch);
 
+/// Steiner's formula V + S r + M r^2 + 4/3 pi r^3 from the measures of conv P (`hull`'s
+/// hull_volume, hull_area, mean_curvature; the other fields are ignored), e.g. to evaluate many
+/// radii for one hull. measure() computes its volume with it: the same operations, the same
+/// double. Nondecreasing in r >= 0.
+double steinerVolume(const SschMeasures& hull, double r);
+
 inline double volume(const SschView& ssch) {
   return measure(ssch).volume;
 }

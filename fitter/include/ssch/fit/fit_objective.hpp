@@ -21,17 +21,6 @@
 
 namespace ssch::fit {
 
-/// Steiner's formula for the measures of conv P at radius r, evaluated exactly as ssch::measure
-/// does it (same operations, so the same double). Nondecreasing in r.
-double steinerVolume(const SschMeasures& hull, double r);
-
-/// The exact volume (core's ssch::measure), but at least pi r^2 L + 4/3 pi r^3 with L the largest
-/// distance between two points: V(r; P) contains the capsule of any two of its points, so that
-/// is a lower bound. It guards the optimizers against nearly degenerate hulls (e.g. points
-/// collinear up to 1e-19), on which the double evaluation of Steiner's M can come out far too
-/// small (measured: a capsule start reported at 0.78 x its volume).
-double guardedVolume(std::span<const Vec3> points, double r);
-
 enum class VolumeMode {
   kExact,        ///< Steiner's formula
   kSupportGrid,  ///< the paper's eq. 32 estimate

@@ -3,12 +3,13 @@
 //   (slp_optimizer.hpp) -> exact validation of every vertex, raising r if needed (validation.hpp).
 // The paper runs the SLP from the single best random initial guess; here it runs from the
 // `slp_starts` best distinct random guesses, from a greedy one and from bounding-box ones
-// (initial_guess.hpp) and, for
-// n >= 3, from the best capsule (the fit at n = 2 with the other points on its segment), in
-// parallel, and keeps the smallest result (ties: the earlier start), because the problem has
-// local minima (slp_starts = 1 without greedy_start and capsule_start is the paper's method).
-// The capsule start makes the fit never worse than the fitter's own capsule: on the real robots
-// the SLP from the other starts alone ended above the optimal capsule on 3 of 48 links at n = 3.
+// (initial_guess.hpp) and from the best fit at fewer points (for n = 2 the fit at n = 1, the
+// sphere, with its point doubled; for n >= 3 the fit at n = 2, the capsule, with the other points
+// on its segment), in parallel, and keeps the smallest result (ties: the earlier start), because
+// the problem has local minima (slp_starts = 1 without greedy_start, capsule_start and box_starts
+// is the paper's method). The fewer-points start makes fit(n >= 3) <= fit(2) <= fit(1) by
+// construction (the optimizers only descend); the tests compare fit(2) with an independently
+// computed optimal capsule and fit(1) with CGAL's minimum sphere.
 // The inputs are a body's vertices in its frame, wherever they came from (a mesh file now, a
 // URDF link's collision geometry later); assembling bodies into a model is separate.
 #pragma once
@@ -48,11 +49,13 @@ struct FitOptions {
   double points_tolerance = 0.05;
   int restarts = 1000;
   std::uint64_t seed = 1;
-  int slp_starts = 4;         ///< SLP runs from this many of the best random initial guesses
-  bool greedy_start = true;   ///< and from the greedy one (initial_guess.hpp)
-  bool capsule_start = true;  ///< and, for n >= 3, from the best capsule (fitter.cpp)
-  bool box_starts = true;     ///< and from the bounding-box starts (initial_guess.hpp)
-  int threads = 0;            ///< 0: all hardware threads
+  int slp_starts = 4;        ///< SLP runs from this many of the best random initial guesses
+  bool greedy_start = true;  ///< and from the greedy one (initial_guess.hpp)
+  /// and, for n >= 2, from the best fit at fewer points: the sphere for n = 2, the capsule for
+  /// n >= 3 (fitter.cpp)
+  bool capsule_start = true;
+  bool box_starts = true;  ///< and from the bounding-box starts (initial_guess.hpp)
+  int threads = 0;         ///< 0: all hardware threads
   Optimizer optimizer = Optimizer::kSlp;
   VolumeMode volume = VolumeMode::kExact;  ///< what the optimizer minimises (fit_objective.hpp)
   SlpOptions slp;
@@ -80,8 +83,8 @@ struct FitStats {
   std::string optimizer = "slp";      ///< optimizerName
   std::string volume_mode = "exact";  ///< what it minimised: "exact" or "support-grid"
   int slp_starts = 0;                 ///< local optimizer runs made
-  /// The start that won: "random K" (restart K), "greedy", "capsule", "box obb", "box pca" or
-  /// "box axes".
+  /// The start that won: "random K" (restart K), "greedy", "sphere" (n = 2) or "capsule"
+  /// (n >= 3) (the fewer-points start), "box obb", "box pca" or "box axes".
   std::string best_start;
   int slp_iterations = 0;  ///< of the run that won
   bool slp_converged = true;

@@ -15,6 +15,7 @@
 // runs the SLP from the few best starts (fitter.hpp).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <random>
@@ -42,7 +43,7 @@ struct InitialGuessOptions {
 
 /// InitialGuess::restart of the starts that are not random picks.
 inline constexpr int kGreedyStart = -1;
-inline constexpr int kCapsuleStart = -2;
+inline constexpr int kCapsuleStart = -2;  ///< the best fit at fewer points (fitter.hpp)
 /// Box starts (boxStarts): kBoxStart - f for frame f (0 CGAL's optimal OBB, 1 the principal axes,
 /// 2 the body's own axes).
 inline constexpr int kBoxStart = -3;
@@ -65,6 +66,10 @@ using RestartProgress = std::function<void(int done, int total)>;
 /// from the centroid; then the lowest index). On polytope-like bodies this finds the corners,
 /// which random picks rarely all hit; `restart` is kGreedyStart.
 InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
+
+/// Rows: the principal axes of the targets (eigenvectors of their covariance, by increasing
+/// eigenvalue).
+Eigen::Matrix3d principalAxes(std::span<const Vec3> targets);
 
 /// Deterministic starts from bounding boxes of the targets (an extension of the paper), one per
 /// frame: CGAL's optimal oriented bounding box (oriented_bounding_box, fixed seed), the principal
