@@ -3,7 +3,7 @@
 find_package(benchmark REQUIRED)
 find_package(fcl REQUIRED)
 
-add_executable(gjk_bench gjk_bench.cpp bench_support.cpp)
+add_executable(gjk_bench gjk_bench.cpp bench_main.cpp bench_support.cpp)
 target_link_libraries(gjk_bench PRIVATE ssch::core ssch_oracle benchmark::benchmark fcl CGAL::CGAL
                                         ssch_warnings)
 # The panda robot is looked up in ${SSCH_SOURCE_DIR}/../shared/robots/panda (or
@@ -12,7 +12,8 @@ target_compile_definitions(gjk_bench PRIVATE SSCH_SOURCE_DIR="${PROJECT_SOURCE_D
 
 # Checker benchmark (scripts/bench-checker): ssch::Checker cycles on data/humanoid against FCL's
 # discrete distance check of the same pairs. bench_support.cpp is reused for the CGAL hulls.
-add_executable(checker_bench checker_bench.cpp checker_bench_support.cpp bench_support.cpp)
+add_executable(checker_bench checker_bench.cpp checker_bench_support.cpp bench_main.cpp
+                             bench_support.cpp)
 target_include_directories(checker_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(checker_bench PRIVATE ssch::core benchmark::benchmark fcl CGAL::CGAL
                                             assimp::assimp ssch_warnings)

@@ -69,6 +69,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_main.hpp"
 #include "bench/bench_support.hpp"
 #include "bench/checker_bench_support.hpp"
 #include "fcl/geometry/bvh/BVH_model.h"
@@ -442,6 +443,8 @@ void benchFcl(benchmark::State& state, FclCase* c) {
   setTimeCounters(state, std::move(times));
 }
 
+}  // namespace
+
 void registerAll() {
   scenario();  // built here (untimed), so its description lands in the run's context
   static std::vector<std::unique_ptr<FclCase>> cases;
@@ -477,14 +480,4 @@ void registerAll() {
   }
 }
 
-}  // namespace
 }  // namespace ssch::bench
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  ssch::bench::registerAll();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

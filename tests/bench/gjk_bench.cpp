@@ -35,6 +35,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/bench_main.hpp"
 #include "bench/bench_support.hpp"
 #include "fcl/geometry/shape/convex.h"
 #include "fcl/narrowphase/distance.h"
@@ -298,6 +299,8 @@ std::string number(double x) {
   return s.str();
 }
 
+}  // namespace
+
 void registerAll() {
   constexpr std::array<Solver, 3> kSolvers = {Solver::kSsch, Solver::kFclLibccd, Solver::kFclIndep};
   for (double radius : kRadii) {
@@ -339,14 +342,4 @@ void registerAll() {
                                   number(indep.gjk_tolerance));
 }
 
-}  // namespace
 }  // namespace ssch::bench
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  ssch::bench::registerAll();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
