@@ -57,6 +57,8 @@ def main():
     for r in rows:
         for key in ("volume", "ratio", "seconds", "hull_volume", "max_excess"):
             r[key] = float(r[key])
+        # CPU seconds of the fit (std::clock, one thread); absent from older CSVs.
+        r["cpu_seconds"] = float(r["cpu_seconds"]) if r.get("cpu_seconds") else None
         for key in ("n", "restarts", "iterations", "violations", "vertices", "hull_vertices"):
             r[key] = int(r[key])
         r["body"] = f"{r['robot']}/{r['link']}"
@@ -99,14 +101,22 @@ def main():
         out.append(f"| {LABEL[m]} | {med(v):.3f} | {quantile(v, 0.9):.3f} | {max(v):.3f} | "
                    f"{med(s):.4f} | {miss} | {raise_m:.1e} |")
 
+    def cpus(method, n):
+        return [by[(b, method, n)]["cpu_seconds"] for b in bodies if (b, method, n) in by
+                and by[(b, method, n)]["cpu_seconds"] is not None]
+
+    def cpu_text(method, n):
+        c = cpus(method, n)
+        return f"{med(c):.2f}" if c else "-"
+
     # SSCH medians per method and n.
     worse = {}
     for m in fitted:
         out.append(f"\n## SSCH, optimizer {m}\n")
-        out.append("| n | median vol/hull | p90 | max (link) | median s | max s | "
+        out.append("| n | median vol/hull | p90 | max (link) | median s | max s | median CPU s | "
                    f"links above the optimal capsule (> {CAPSULE_TOLERANCE:g}) | largest excess "
                    "over it | vertices outside before the exact fix |")
-        out.append("|---|---|---|---|---|---|---|---|---|")
+        out.append("|---|---|---|---|---|---|---|---|---|---|")
         for n in ns[m]:
             v = ratios(m, n)
             s = secs(m, n)
@@ -119,7 +129,7 @@ def main():
             most = max(excess, key=excess.get) if n >= 2 else None
             outside = sum(by[(b, m, n)]["violations"] for b in bodies if (b, m, n) in by)
             out.append(f"| {n} | {med(v):.3f} | {quantile(v, 0.9):.3f} | {worst['ratio']:.3f} "
-                       f"({worst['body']}) | {med(s):.2f} | {max(s):.2f} | "
+                       f"({worst['body']}) | {med(s):.2f} | {max(s):.2f} | {cpu_text(m, n)} | "
                        f"{len(above) if n >= 2 else '-'} | "
                        + (f"{excess[most]:+.2e} ({most})" if most else "-")
                        + f" | {outside} |")
@@ -165,8 +175,13 @@ def main():
                                                         for b, n, e in above) + ")"))
     for n in slp_ns:
         s = med(secs("slp", n))
-        out.append(f"- median time per body at n = {n}: {s:.2f} s (target <= 2 s at 1000 "
-                   f"restarts on one core): {verdict(s <= 2.0)}")
+        c = cpus("slp", n)
+        if c:  # the target is per core: CPU time, which a loaded machine does not inflate
+            out.append(f"- median CPU time per body at n = {n}: {med(c):.2f} s (wall {s:.2f} s; "
+                       f"target <= 2 s at 1000 restarts on one core): {verdict(med(c) <= 2.0)}")
+        else:
+            out.append(f"- median time per body at n = {n}: {s:.2f} s (target <= 2 s at 1000 "
+                       f"restarts on one core): {verdict(s <= 2.0)}")
 
     # Optimizer comparison.
     others = [m for m in fitted if m != "slp"]
