@@ -96,6 +96,11 @@ target_compile_definitions(determinism_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:
                                                     SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>")
 add_dependencies(determinism_test ssch-fit ssch-check)
 
+# The ssch-check command line end to end: its summary against its own per-cycle CSV.
+ssch_add_test(check_cli_test ssch_test_support)
+target_compile_definitions(check_cli_test PRIVATE SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>")
+add_dependencies(check_cli_test ssch-check)
+
 add_subdirectory(fuzz)
 add_subdirectory(soak)
 

@@ -242,10 +242,13 @@ int run(const Options& options) {
     const CheckerCounts c = checker.counts();
     std::vector<double> micros;
     std::vector<double> flops;
+    std::vector<double>
+        sweep_flops;  // varies: sweeps of joints whose interval is unchanged are kept
     int brakes = 0;
     for (const CycleRecord& r : records) {
       micros.push_back(r.microseconds);
       flops.push_back(static_cast<double>(r.result.distance_flops));
+      sweep_flops.push_back(static_cast<double>(r.result.sweep_flops));
       brakes += r.result.brake ? 1 : 0;
     }
     const CycleRecord& min = records[closest];
@@ -263,8 +266,8 @@ int run(const Options& options) {
                 *std::max_element(micros.begin(), micros.end()));
     std::printf("%-28s %.0f / %.0f\n", "distance FLOPs med/max", median(flops),
                 *std::max_element(flops.begin(), flops.end()));
-    std::printf("%-28s %llu\n", "sweep + eq. 30 FLOPs/cycle",
-                static_cast<unsigned long long>(records.back().result.sweep_flops));
+    std::printf("%-28s %.0f / %.0f\n", "sweep + eq. 30 FLOPs med/max", median(sweep_flops),
+                *std::max_element(sweep_flops.begin(), sweep_flops.end()));
     if (records.size() == 1) {
       std::printf("decision: %s\n",
                   records[0].result.brake ? "BRAKE" : "safe to wait one more cycle");

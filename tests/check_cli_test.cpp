@@ -1,0 +1,84 @@
+// End-to-end test of the ssch-check command line on the sample humanoid: the summary it prints
+// must agree with the per-cycle CSV it writes (cycles, brakes, the distance FLOPs), the real-time
+// mode must stay within its FLOP budget, and the sweep FLOPs line must describe every cycle, not
+// only the last (a trajectory that rests at its end reuses all sweeps there: 0 FLOPs).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/child_process.hpp"
+#include "support/scratch_dir.hpp"
+#include "support/source_dir.hpp"
+
+#ifndef SSCH_CHECK_EXE
+#error "SSCH_CHECK_EXE must name the ssch-check executable"
+#endif
+
+namespace ssch {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The two numbers of a summary line "LABEL   MED / MAX".
+std::pair<double, double> medianAndMax(const std::string& summary, const std::string& label) {
+  const std::size_t at = summary.find(label);
+  EXPECT_NE(at, std::string::npos) << "no '" << label << "' in:\n" << summary;
+  if (at == std::string::npos) return {-1, -1};
+  std::istringstream line(summary.substr(at + label.size()));
+  double median = -1, max = -1;
+  char slash = 0;
+  line >> median >> slash >> max;
+  EXPECT_EQ(slash, '/') << label;
+  return {median, max};
+}
+
+TEST(CheckCli, SummaryAgreesWithTheCycleCsv) {
+  test::ScratchDir dir("check_cli_test");
+  const fs::path data = test::sourceDir() / "data/humanoid";
+  for (const char* mode : {"realtime", "plain"}) {
+    const fs::path csv = dir / (std::string(mode) + ".csv");
+    const test::ChildResult r = test::runChild(
+        {SSCH_CHECK_EXE, (data / "model.json").string(), "--trajectory",
+         (data / "hands-approach.csv").string(), "--mode", mode, "--out", csv.string()},
+        600.0);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // t,brake,min_distance,body_a,body_b,flops
+    std::istringstream rows(test::readBytes(csv.string()));
+    std::string row;
+    std::getline(rows, row);
+    ASSERT_EQ(row, "t,brake,min_distance,body_a,body_b,flops");
+    int cycles = 0, brakes = 0;
+    std::vector<double> flops;
+    while (std::getline(rows, row)) {
+      std::vector<std::string> fields;
+      std::istringstream cells(row);
+      for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+      ASSERT_EQ(fields.size(), 6u) << row;
+      ++cycles;
+      brakes += fields[1] == "1";
+      flops.push_back(std::stod(fields[5]));
+    }
+    EXPECT_NE(r.out.find("cycles                       " + std::to_string(cycles) + "\n"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("brake cycles                 " + std::to_string(brakes) + "\n"),
+              std::string::npos)
+        << r.out;
+    EXPECT_GT(brakes, 0);
+    const auto [distance_median, distance_max] = medianAndMax(r.out, "distance FLOPs med/max");
+    EXPECT_EQ(distance_max, *std::max_element(flops.begin(), flops.end()));
+    if (std::string(mode) == "realtime") {
+      EXPECT_LE(distance_max, 55000);
+    }
+    const auto [sweep_median, sweep_max] = medianAndMax(r.out, "sweep + eq. 30 FLOPs med/max");
+    EXPECT_GT(sweep_max, 0) << mode;
+    EXPECT_LE(sweep_median, sweep_max) << mode;
+  }
+}
+
+}  // namespace
+}  // namespace ssch
