@@ -118,6 +118,33 @@ TEST_P(FitRegressionRobots, MatchReference) {
   checkSet(robot, bodies);
 }
 
+// The paper's numeric derivatives on icub's l_hand at n = 4 (1000 restarts, the benchmark's
+// setting) once made lp_solve's dual simplex cycle inside one solve() for over 20 minutes; the
+// LP now gives up after a counted number of polls (slp_optimizer.cpp). The fit must finish (the
+// ctest timeout is the bound) and land near the analytic fit.
+TEST(FitRegression, NumericDerivativesTerminateOnIcubLeftHand) {
+  const fs::path dir = test::robotsDir(ssch::test::sourceDir());
+  if (!fs::exists(dir / "icub" / "robot.urdf"))
+    GTEST_SKIP() << dir / "icub"
+                 << " is absent";
+  for (test::RobotBody& b : test::loadRobotBodies(dir / "icub", "icub")) {
+    if (b.link != "l_hand") continue;
+    const BodyPoints body = prepareBody(b.vertices, b.link);
+    FitOptions options;
+    options.points = 4;
+    options.restarts = 1000;
+    options.threads = 2;
+    const FittedBody analytic = fitBody(body, b.link, options);
+    options.slp.derivatives = Derivatives::kNumeric;
+    const FittedBody numeric = fitBody(body, b.link, options);
+    EXPECT_EQ(validateExact(numeric.shape.points(), numeric.shape.radius(), b.vertices).violations,
+              0u);
+    EXPECT_LT(numeric.stats.volume, 1.02 * analytic.stats.volume);
+    return;
+  }
+  FAIL() << "icub has no link l_hand";
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, FitRegressionRobots, testing::ValuesIn(test::robotNames()),
                          [](const testing::TestParamInfo<std::string>& info) {
                            return info.param;

@@ -57,6 +57,18 @@ void numericConstraintGradients(std::span<const Vec3> points, std::span<const Ve
   }
 }
 
+/// lp_solve's abort callback, counted: the LP gives up after kMaxLpPolls polls. lp_solve's dual
+/// simplex can cycle on the degenerate LPs of nearly parallel secant rows: with numeric
+/// derivatives, icub l_hand at n = 4 sat in one solve() for over 20 minutes. A count, not a
+/// timeout, so the outcome does not depend on the machine's speed or load (the fit stays
+/// bit-identical); an aborted LP counts as an LP failure (no step; the box shrinks).
+constexpr long kMaxLpPolls = 20000;
+
+int __WINAPI abortAfterPolls(lprec*, void* handle) {
+  long& polls = *static_cast<long*>(handle);
+  return ++polls > kMaxLpPolls ? TRUE : FALSE;
+}
+
 struct LpDeleter {
   void operator()(lprec* lp) const { delete_lp(lp); }
 };
@@ -112,6 +124,8 @@ std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
   const double dr_reach = 1.01 * kSqrt3;
   set_bounds(lp.get(), columns, std::max(-r / s, -dr_reach), dr_reach);
 
+  long polls = 0;
+  put_abortfunc(lp.get(), abortAfterPolls, &polls);
   const int status = solve(lp.get());
   if (status != OPTIMAL && status != SUBOPTIMAL) return std::nullopt;
   std::vector<double> y(columns);
