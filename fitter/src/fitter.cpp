@@ -144,7 +144,7 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
 }
 
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
-                  const std::function<void(double)>& report);
+                  const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit);
 
 /// The starts from fewer points (an extension of the paper): the best fit at m = 1 (the sphere)
 /// for n = 2, at m = 2 (the capsule) for n >= 3, found by the same search as fitBody at m, with
@@ -158,19 +158,24 @@ Search bestSearch(const FitObjective& objective, const FitOptions& options, int 
 /// picks of two corners of ur5's ee_link (a cube) end at its circumscribed sphere, 3.08% above the
 /// optimal capsule, and so does the doubled sphere; the split one reaches the optimal capsule
 /// (fit_capsule_test). Without the capsule start, 3 of 48 robot links came out above the optimal
-/// capsule at n = 3.
+/// capsule at n = 3. `fewer_fit`, if set, is that fit's points, already found (--points auto fits
+/// every n in turn); it is what the search here would find, so passing it changes no bit.
 std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
-                                            const FitOptions& options, int n) {
+                                            const FitOptions& options, int n,
+                                            const std::vector<Vec3>* fewer_fit) {
   const int m = n == 2 ? 1 : 2;
-  const Search fewer = bestSearch(objective, options, m, [](double) {});
-  std::vector<std::vector<Vec3>> starts{fewer.best.points};
-  for (int k = m; k < n; ++k) starts.front().push_back(fewer.best.points[k % m]);
+  const std::vector<Vec3> fewer = fewer_fit ? *fewer_fit
+                                            : bestSearch(
+                                                  objective, options, m, [](double) {}, nullptr)
+                                                  .best.points;
+  std::vector<std::vector<Vec3>> starts{fewer};
+  for (int k = m; k < n; ++k) starts.front().push_back(fewer[k % m]);
   if (n == 2) {
     const Eigen::Matrix3d axes = principalAxes(objective.targets());
     const double half = 1e-3 * objective.scale();
     for (int k = 2; k >= 0; --k) {  // the longest axis first
       const Vec3 offset = half * axes.row(k).transpose();
-      starts.push_back({fewer.best.points[0] - offset, fewer.best.points[0] + offset});
+      starts.push_back({fewer[0] - offset, fewer[0] + offset});
     }
   }
   std::vector<InitialGuess> guesses;
@@ -188,9 +193,11 @@ std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
 /// The best of the local optimizations at n points from every start the options choose: the
 /// random, greedy, fewer-points and box starts.
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
-                  const std::function<void(double)>& report) {
+                  const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit) {
   std::vector<InitialGuess> extra;
-  if (n >= 2 && options.capsule_start) extra = fewerPointsStarts(objective, options, n);
+  if (n >= 2 && options.capsule_start) {
+    extra = fewerPointsStarts(objective, options, n, fewer_fit);
+  }
   if (options.box_starts) {
     for (InitialGuess& guess : boxStarts(objective, n)) extra.push_back(std::move(guess));
   }
@@ -207,9 +214,9 @@ std::string startName(int restart, int n) {
   return "random " + std::to_string(restart);
 }
 
-/// fitBody at the fixed n = options.points.
+/// fitBody at the fixed n = options.points; `fewer_fit` as in fewerPointsStarts.
 FittedBody fitFixed(const BodyPoints& body, const std::string& source, const FitOptions& options,
-                    const FitProgress& progress) {
+                    const FitProgress& progress, const std::vector<Vec3>* fewer_fit = nullptr) {
   if (options.points < 1 || options.points > kMaxPoints) {
     throw std::invalid_argument("fitBody: points must be in 1.." + std::to_string(kMaxPoints));
   }
@@ -238,7 +245,7 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
     radius = objective.radius(points);
     stats.initial_volume = objective.volume(points, radius);
   } else {
-    const Search search = bestSearch(objective, options, n, report);
+    const Search search = bestSearch(objective, options, n, report, fewer_fit);
     stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);
     stats.initial_volume = search.initial_volume;
@@ -316,7 +323,9 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
     auto part = [&](double fraction) {
       if (progress) progress(std::min(1.0, (n - 1 + fraction) / kAutoMaxPoints));
     };
-    fits.push_back(fitFixed(body, source, fixed, part));
+    // The fit at n = 1 (for n = 2) or 2 (for n >= 3) is the fewer-points start: reuse it.
+    const std::vector<Vec3>* fewer = n < 2 ? nullptr : &fits[n == 2 ? 0 : 1].shape.points();
+    fits.push_back(fitFixed(body, source, fixed, part, fewer));
     volumes.push_back(fits.back().stats.volume);
   };
   fitAt(1);
