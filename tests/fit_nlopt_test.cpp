@@ -177,6 +177,14 @@ TEST(FitPointsAuto, PicksTheSmallestNWithinTheTolerance) {
   EXPECT_EQ(fit.stats.volume, fit.stats.auto_volumes[1]);
   EXPECT_TRUE(fitJson(fit.stats).contains("points_auto"));
   EXPECT_EQ(validateExact(fit.shape.points(), fit.shape.radius(), body.vertices).violations, 0u);
+  // Auto reuses its fits at n = 1 and 2 as the next n's fewer-points starts: each of its fits
+  // must be bit for bit the fit at that fixed n, which searches them anew.
+  options.points_auto = false;
+  for (std::size_t k = 0; k < fit.stats.auto_volumes.size(); ++k) {
+    options.points = static_cast<int>(k + 1);
+    EXPECT_EQ(fitBody(body, "rod", options).stats.volume, fit.stats.auto_volumes[k])
+        << "n " << k + 1;
+  }
 }
 
 }  // namespace
