@@ -257,6 +257,19 @@ TEST(ModelJson, CycleInTheFrameTreeIsNamed) {
   }
 }
 
+TEST(ModelJson, AnUnknownParentIsNamedWhenAFrameListedEarlierHangsBelowIt) {
+  // The walk from "a" to the root meets "b" first; the fuzzer found this threw std::out_of_range.
+  const std::string text = R"({"format": "ssch-model", "version": 1, "frames": [
+    {"name": "root"}, {"name": "a", "parent": "b"}, {"name": "b", "parent": "nowhere"}],
+    "bodies": []})";
+  try {
+    parseModel(text, "orphan.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "orphan.json: /frames/2/parent: unknown frame 'nowhere'");
+  }
+}
+
 TEST(ModelJson, FrameTreesDeeperThanTheLimitAreRefused) {
   std::string frames = R"({"name": "f0"})";
   for (int i = 1; i <= kMaxFrameDepth + 1; ++i) {

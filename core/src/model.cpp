@@ -133,15 +133,18 @@ void validateModel(const Model& model, const std::string& source) {
     fail(source, "/frames",
          "expected exactly one root frame (without parent), got " + std::to_string(roots));
   }
+  // Every parent must exist before any walk: a walk from frame i passes frames listed after it.
   for (std::size_t i = 0; i < model.frames.size(); ++i) {
     const Frame& frame = model.frames[i];
     if (frame.parent.empty()) {
       if (frame.joint) fail(source, framePath(i) + "/joint", "the root frame cannot have a joint");
-      continue;
-    }
-    if (!frame_index.count(frame.parent)) {
+    } else if (!frame_index.count(frame.parent)) {
       fail(source, framePath(i) + "/parent", "unknown frame '" + frame.parent + "'");
     }
+  }
+  for (std::size_t i = 0; i < model.frames.size(); ++i) {
+    const Frame& frame = model.frames[i];
+    if (frame.parent.empty()) continue;
     // Walk to the root; more steps than frames means a cycle.
     std::size_t at = i;
     int depth = 0;
