@@ -120,6 +120,25 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
     volumes_[pair.volume_b].used = true;
   }
 
+  // The sweep steps grouped by the frame they sweep out of, deepest frames first: a volume's
+  // input lies in a child frame of its own, so its step comes after the step that made the input.
+  std::vector<std::vector<SweepStep>> by_frame(kinematics_.frameCount());
+  for (const std::vector<int>& chain : body_volumes_) {
+    for (std::size_t k = 1; k < chain.size(); ++k)
+      by_frame[volumes_[chain[k - 1]].frame].push_back({chain[k - 1], chain[k]});
+  }
+  std::size_t largest = 0;
+  const std::vector<int>& order = kinematics_.topologicalOrder();
+  for (auto f = order.rbegin(); f != order.rend(); ++f) {
+    if (by_frame[*f].empty()) continue;
+    const int begin = static_cast<int>(sweep_steps_.size());
+    sweep_steps_.insert(sweep_steps_.end(), by_frame[*f].begin(), by_frame[*f].end());
+    sweep_batches_.push_back({*f, begin, static_cast<int>(sweep_steps_.size())});
+    largest = std::max(largest, by_frame[*f].size());
+  }
+  sweep_jobs_.resize(largest);
+  job_volumes_.resize(largest);
+
   origin_.reserve(kinematics_.frameCount());
   for (int f = 0; f < kinematics_.frameCount(); ++f)
     origin_.push_back(originPose(kinematics_.frame(f).origin));
@@ -180,13 +199,17 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
       prepared_[f] = frame_intervals_[f];
     }
   }
-  for (const std::vector<int>& chain : body_volumes_) {
-    for (std::size_t k = 1; k < chain.size(); ++k) {
-      const SweptVolume& in = volumes_[chain[k - 1]];
-      SweptVolume& out = volumes_[chain[k]];
+  // One batch per frame, children before parents, so every input volume is final before its
+  // batch (see the constructor).
+  for (const SweepBatch& batch : sweep_batches_) {
+    std::size_t jobs = 0;
+    for (int i = batch.begin; i < batch.end; ++i) {
+      const SweepStep& step = sweep_steps_[i];
+      const SweptVolume& in = volumes_[step.in];
+      SweptVolume& out = volumes_[step.out];
       const bool change = measure && out.used;
-      volume_moved_[chain[k]] = frame_moved_[in.frame] || volume_moved_[chain[k - 1]];
-      if (!volume_moved_[chain[k]]) {
+      volume_moved_[step.out] = frame_moved_[batch.frame] || volume_moved_[step.in];
+      if (!volume_moved_[step.out]) {
         // The same points as last cycle: eq. 30 with no move, exactly what measuring gives.
         if (change) {
           out.change = rounding::sweepChange(0.0, out.radius, out.radius);
@@ -194,22 +217,29 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
         }
         continue;
       }
-      volume_swept_[chain[k]] = cycle_number_;
+      volume_swept_[step.out] = cycle_number_;
       // The step from in.frame to its parent (= out.frame): its joint, then its origin. The
       // output overwrites last cycle's points of the volume in place; where eq. 30 is needed,
-      // applySweep measures their moves on the way.
-      double max_move = 0.0;
-      const SweepOutput swept = applySweep(
-          joint_sweeps_[in.frame], std::span<const Vec3>(points_.data() + in.offset, in.count),
-          in.radius, in.norm_bound, std::span<Vec3>(points_.data() + out.offset, out.count), flops,
-          change ? &max_move : nullptr);
-      if (change) {
+      // applySweeps measures their moves on the way.
+      SweepJob& job = sweep_jobs_[jobs];
+      job.points = std::span<const Vec3>(points_.data() + in.offset, in.count);
+      job.radius = in.radius;
+      job.norm_bound = in.norm_bound;
+      job.out = std::span<Vec3>(points_.data() + out.offset, out.count);
+      job.measure = change;
+      job_volumes_[jobs++] = step.out;
+    }
+    applySweeps(joint_sweeps_[batch.frame], std::span<SweepJob>(sweep_jobs_.data(), jobs), flops);
+    for (std::size_t j = 0; j < jobs; ++j) {
+      const SweepJob& job = sweep_jobs_[j];
+      SweptVolume& out = volumes_[job_volumes_[j]];
+      if (job.measure) {
         // eq. 30 with its rounding allowance (rounding.hpp).
-        out.change = rounding::sweepChange(max_move, swept.radius, out.radius);
+        out.change = rounding::sweepChange(job.max_move, job.result.radius, out.radius);
         flops += kFlopsChange;
       }
-      out.radius = swept.radius;
-      out.norm_bound = swept.norm_bound;
+      out.radius = job.result.radius;
+      out.norm_bound = job.result.norm_bound;
     }
   }
   swept_ = true;

@@ -171,44 +171,31 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
 
 namespace {
 
-// The point loop of applySweep in the W lanes of vector type V: W input points at a time, on the
-// raw coordinates (Vec3 is three packed doubles). Eigen's fixed-size 3x3 product on unaligned
-// vectors cost about three times as many instructions, and this loop is most of a real-time
-// cycle's fixed part. One pass applies one map, or both maps of a two-map sweep (circ2, trans2):
-// each input group is then loaded and its rho taken once, and the group's 2 W outputs, which are
-// consecutive in `dst` (point by point, map by map), are interleaved in registers and stored (and,
-// for eq. 30, their old values loaded) with whole-vector moves instead of one coordinate at a time.
+// The point loop of applySweeps in the W lanes of vector type V: the tasks of one batch (volumes
+// swept by the same joint sweep), W input points at a time, on the raw coordinates (Vec3 is three
+// packed doubles). Eigen's fixed-size 3x3 product on unaligned vectors cost about three times as
+// many instructions, and this loop is most of a real-time cycle's fixed part. A batch loads the
+// maps' entries once for all its tasks: most volumes have 2 to 32 points, and setting the entries
+// up cost about as much as sweeping such a volume (callgrind).
+// One pass applies one map, or both maps of a two-map sweep (circ2, trans2): each input group is
+// then loaded and its rho taken once, and the group's 2 W outputs, which are consecutive in `dst`
+// (point by point, map by map), are interleaved in registers and stored (and, for eq. 30, their
+// old values loaded) with whole-vector moves instead of one coordinate at a time.
 // A partial last group repeats the last point in its spare lanes (computed and stored again,
 // identically), so every point takes the same path, and every lane evaluates the same expressions
 // in the same order: each output is what the one-point formula rounds to, whatever W, the pass
-// structure and the instruction set. Returns max rho^2 and, with `measure`, max |p - p'|^2 over
-// the overwritten points (eq. 30; a maximum, so the order of the points does not matter).
+// structure, the batch and the instruction set. Each task receives max rho^2 and, with `measure`,
+// max |p - p'|^2 over its overwritten points (eq. 30; maxima, so the order of the points and of
+// the passes does not matter: a NaN never wins the comparison, so no lane ever holds one).
 template <typename V, int W>
-[[gnu::always_inline]] inline void sweepPoints(const JointSweep& s, const double* __restrict in,
-                                               std::size_t n, double* __restrict dst, bool measure,
-                                               double& rho2, double& move2) {
+[[gnu::always_inline]] inline void sweepPoints(const JointSweep& s, detail::SweepTask* tasks,
+                                               std::size_t count) {
   const std::size_t m = static_cast<std::size_t>(s.count);
   const double ax = s.axis.x(), ay = s.axis.y(), az = s.axis.z();
-  V max_rho2 = V{} + 0.0;
-  V max_move2 = V{} + 0.0;
-  // eq. 30's move of the W consecutive output points from `first` on (new values nx, ny, nz),
-  // then their store.
-  const auto emit = [&](std::size_t first, V nx, V ny, V nz, auto with_move)
-      __attribute__((always_inline)) {
-    double* o = dst + 3 * first;
-    if constexpr (decltype(with_move)::value) {
-      V old_x, old_y, old_z;
-      lanes::loadPoints<V, W>(o, old_x, old_y, old_z);
-      const V dx = nx - old_x, dy = ny - old_y, dz = nz - old_z;
-      const V d2 = dx * dx + dy * dy + dz * dz;
-      max_move2 = d2 > max_move2 ? d2 : max_move2;
-    }
-    lanes::storePoints<V, W>(o, nx, ny, nz);
-  };
-  // Maps k0 .. k0 + M - 1 (M = 1 or 2) over all points; the pass of map 0 also takes rho, and
-  // with `measure` every pass takes eq. 30's moves of the outputs it overwrites.
-  const auto pass = [&](std::size_t k0, auto maps, auto with_rho, auto with_move)
-      __attribute__((always_inline)) {
+  // Maps k0 .. k0 + M - 1 (M = 1 or 2) over all points of every task; the pass of map 0 also
+  // takes rho, and every pass takes eq. 30's moves of the outputs it overwrites for the tasks
+  // that measure them.
+  const auto pass = [&](std::size_t k0, auto maps, auto with_rho) __attribute__((always_inline)) {
     constexpr int M = decltype(maps)::value;
     // The maps' entries in locals: stores to `dst` could otherwise alias them for the compiler.
     struct Map {
@@ -230,139 +217,215 @@ template <typename V, int W>
     };
     // This pass writes every output of its points: a group's W M outputs are consecutive.
     const bool whole = static_cast<std::size_t>(M) == m;
-    // One group of W points: `at` their indices, `full` when they are l .. l + W - 1 (n - l >= W),
-    // which loads them, and stores their outputs when the pass is whole, with whole-vector moves.
-    const auto group = [&](std::size_t l, bool full) __attribute__((always_inline)) {
-      std::size_t at[W];
-      V x, y, z;
-      for (int j = 0; j < W; ++j) at[j] = std::min(l + j, n - 1);
-      if (full) {
-        lanes::loadPoints<V, W>(in + 3 * l, x, y, z);
-      } else {
-        for (int j = 0; j < W; ++j) {
-          x[j] = in[3 * at[j]];
-          y[j] = in[3 * at[j] + 1];
-          z[j] = in[3 * at[j] + 2];
-        }
-      }
-      if constexpr (decltype(with_rho)::value) {
-        // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel near the axis.
-        const V along = x * ax + y * ay + z * az;
-        const V ux = x - along * ax, uy = y - along * ay, uz = z - along * az;
-        const V r2 = ux * ux + uy * uy + uz * uz;
-        max_rho2 = r2 > max_rho2 ? r2 : max_rho2;
-      }
-      V o[M][3];
-      apply(f, x, y, z, o[0][0], o[0][1], o[0][2]);
-      if constexpr (M == 2) apply(g, x, y, z, o[1][0], o[1][1], o[1][2]);
-      if (full && whole) {
-        if constexpr (M == 1) {
-          emit(l, o[0][0], o[0][1], o[0][2], with_move);
-        } else {
-          V lo[3], hi[3];  // outputs 0 .. W - 1 and W .. 2 W - 1 of the group
-          for (int c = 0; c < 3; ++c) lanes::interleave<V, W>(o[0][c], o[1][c], lo[c], hi[c]);
-          emit(l * m, lo[0], lo[1], lo[2], with_move);
-          emit(l * m + W, hi[0], hi[1], hi[2], with_move);
-        }
-        return;
-      }
-      // One output point at a time; every old value is read before any is overwritten, since
-      // the spare lanes of a partial group write the last point's outputs again.
-      if constexpr (decltype(with_move)::value) {
-        for (int q = 0; q < M; ++q) {
+    // One task's points, with or without eq. 30's moves.
+    const auto sweepTask = [&](detail::SweepTask & task, auto with_move)
+        __attribute__((always_inline)) {
+      const double* __restrict in = task.in;
+      double* __restrict dst = task.out;
+      const std::size_t n = task.n;
+      V max_rho2 = V{} + 0.0;
+      V max_move2 = V{} + 0.0;
+      // eq. 30's move of the W consecutive output points from `first` on (new values nx, ny,
+      // nz), then their store.
+      const auto emit = [&](std::size_t first, V nx, V ny, V nz) __attribute__((always_inline)) {
+        double* o = dst + 3 * first;
+        if constexpr (decltype(with_move)::value) {
           V old_x, old_y, old_z;
-          for (int j = 0; j < W; ++j) {
-            const double* old = dst + 3 * (at[j] * m + k0 + q);
-            old_x[j] = old[0];
-            old_y[j] = old[1];
-            old_z[j] = old[2];
-          }
-          const V dx = o[q][0] - old_x, dy = o[q][1] - old_y, dz = o[q][2] - old_z;
+          lanes::loadPoints<V, W>(o, old_x, old_y, old_z);
+          const V dx = nx - old_x, dy = ny - old_y, dz = nz - old_z;
           const V d2 = dx * dx + dy * dy + dz * dz;
           max_move2 = d2 > max_move2 ? d2 : max_move2;
         }
-      }
-      for (int q = 0; q < M; ++q) {
-        for (int j = 0; j < W; ++j) {
-          double* out = dst + 3 * (at[j] * m + k0 + q);
-          out[0] = o[q][0][j];
-          out[1] = o[q][1][j];
-          out[2] = o[q][2][j];
+        lanes::storePoints<V, W>(o, nx, ny, nz);
+      };
+      // One group of W points: `at` their indices, `full` when they are l .. l + W - 1
+      // (n - l >= W), which loads them, and stores their outputs when the pass is whole, with
+      // whole-vector moves.
+      const auto group = [&](std::size_t l, bool full) __attribute__((always_inline)) {
+        std::size_t at[W];
+        V x, y, z;
+        for (int j = 0; j < W; ++j) at[j] = std::min(l + j, n - 1);
+        if (full) {
+          lanes::loadPoints<V, W>(in + 3 * l, x, y, z);
+        } else {
+          for (int j = 0; j < W; ++j) {
+            x[j] = in[3 * at[j]];
+            y[j] = in[3 * at[j] + 1];
+            z[j] = in[3 * at[j] + 2];
+          }
         }
+        if constexpr (decltype(with_rho)::value) {
+          // rho from the radial part itself: |p|^2 - (p . a)^2 would cancel near the axis.
+          const V along = x * ax + y * ay + z * az;
+          const V ux = x - along * ax, uy = y - along * ay, uz = z - along * az;
+          const V r2 = ux * ux + uy * uy + uz * uz;
+          max_rho2 = r2 > max_rho2 ? r2 : max_rho2;
+        }
+        V o[M][3];
+        apply(f, x, y, z, o[0][0], o[0][1], o[0][2]);
+        if constexpr (M == 2) apply(g, x, y, z, o[1][0], o[1][1], o[1][2]);
+        if (full && whole) {
+          if constexpr (M == 1) {
+            emit(l, o[0][0], o[0][1], o[0][2]);
+          } else {
+            V lo[3], hi[3];  // outputs 0 .. W - 1 and W .. 2 W - 1 of the group
+            for (int c = 0; c < 3; ++c) lanes::interleave<V, W>(o[0][c], o[1][c], lo[c], hi[c]);
+            emit(l * m, lo[0], lo[1], lo[2]);
+            emit(l * m + W, hi[0], hi[1], hi[2]);
+          }
+          return;
+        }
+        // One output point at a time; every old value is read before any is overwritten, since
+        // the spare lanes of a partial group write the last point's outputs again.
+        if constexpr (decltype(with_move)::value) {
+          for (int q = 0; q < M; ++q) {
+            V old_x, old_y, old_z;
+            for (int j = 0; j < W; ++j) {
+              const double* old = dst + 3 * (at[j] * m + k0 + q);
+              old_x[j] = old[0];
+              old_y[j] = old[1];
+              old_z[j] = old[2];
+            }
+            const V dx = o[q][0] - old_x, dy = o[q][1] - old_y, dz = o[q][2] - old_z;
+            const V d2 = dx * dx + dy * dy + dz * dz;
+            max_move2 = d2 > max_move2 ? d2 : max_move2;
+          }
+        }
+        for (int q = 0; q < M; ++q) {
+          for (int j = 0; j < W; ++j) {
+            double* out = dst + 3 * (at[j] * m + k0 + q);
+            out[0] = o[q][0][j];
+            out[1] = o[q][1][j];
+            out[2] = o[q][2][j];
+          }
+        }
+      };
+      std::size_t l = 0;
+      for (; l + W <= n; l += W) group(l, true);
+      if (l < n) group(l, false);
+      double rho2 = 0.0;
+      double move2 = 0.0;
+      for (int j = 0; j < W; ++j) {
+        rho2 = std::max(rho2, max_rho2[j]);
+        move2 = std::max(move2, max_move2[j]);
+      }
+      if constexpr (decltype(with_rho)::value) {
+        task.rho2 = rho2;
+        task.move2 = move2;
+      } else {
+        task.move2 = std::max(task.move2, move2);
       }
     };
-    std::size_t l = 0;
-    for (; l + W <= n; l += W) group(l, true);
-    if (l < n) group(l, false);
-  };
-  const auto all = [&](auto with_move) __attribute__((always_inline)) {
-    using One = std::integral_constant<int, 1>;
-    if (m == 2) {
-      pass(0, std::integral_constant<int, 2>{}, std::true_type{}, with_move);
-      return;
+    for (std::size_t t = 0; t < count; ++t) {
+      if (tasks[t].measure) {
+        sweepTask(tasks[t], std::true_type{});
+      } else {
+        sweepTask(tasks[t], std::false_type{});
+      }
     }
-    pass(0, One{}, std::true_type{}, with_move);
-    for (std::size_t k = 1; k < m; ++k) pass(k, One{}, std::false_type{}, with_move);
   };
-  if (measure) {
-    all(std::true_type{});
-  } else {
-    all(std::false_type{});
+  using One = std::integral_constant<int, 1>;
+  if (m == 2) {
+    pass(0, std::integral_constant<int, 2>{}, std::true_type{});
+    return;
   }
-  rho2 = 0.0;
-  move2 = 0.0;
-  for (int j = 0; j < W; ++j) {
-    rho2 = std::max(rho2, max_rho2[j]);
-    move2 = std::max(move2, max_move2[j]);
-  }
+  pass(0, One{}, std::true_type{});
+  for (std::size_t k = 1; k < m; ++k) pass(k, One{}, std::false_type{});
 }
 
 }  // namespace
 
 namespace detail {
 
-void sweepPointsBaseline(const JointSweep& s, const double* in, std::size_t n, double* dst,
-                         bool measure, double& rho2, double& move2) {
-  sweepPoints<Pair, 2>(s, in, n, dst, measure, rho2, move2);
+void sweepTasksBaseline(const JointSweep& s, SweepTask* tasks, std::size_t count) {
+  sweepPoints<Pair, 2>(s, tasks, count);
 }
 
 #if defined(__x86_64__)
 // Four lanes, compiled for AVX2 without FMA (so it rounds exactly as the baseline does).
 using Quad = double __attribute__((vector_size(32)));
 
-__attribute__((target("avx2"))) void sweepPointsAvx2(const JointSweep& s, const double* in,
-                                                     std::size_t n, double* dst, bool measure,
-                                                     double& rho2, double& move2) {
-  sweepPoints<Quad, 4>(s, in, n, dst, measure, rho2, move2);
+__attribute__((target("avx2"))) void sweepTasksAvx2(const JointSweep& s, SweepTask* tasks,
+                                                    std::size_t count) {
+  sweepPoints<Quad, 4>(s, tasks, count);
 }
 #else
-void sweepPointsAvx2(const JointSweep& s, const double* in, std::size_t n, double* dst,
-                     bool measure, double& rho2, double& move2) {
-  sweepPointsBaseline(s, in, n, dst, measure, rho2, move2);
+void sweepTasksAvx2(const JointSweep& s, SweepTask* tasks, std::size_t count) {
+  sweepTasksBaseline(s, tasks, count);
 }
 #endif
 
+void sweepPointsBaseline(const JointSweep& s, const double* in, std::size_t n, double* dst,
+                         bool measure, double& rho2, double& move2) {
+  SweepTask task;
+  task.in = in;
+  task.n = n;
+  task.out = dst;
+  task.measure = measure;
+  sweepTasksBaseline(s, &task, 1);
+  rho2 = task.rho2;
+  move2 = task.move2;
+}
+
+void sweepPointsAvx2(const JointSweep& s, const double* in, std::size_t n, double* dst,
+                     bool measure, double& rho2, double& move2) {
+  SweepTask task;
+  task.in = in;
+  task.n = n;
+  task.out = dst;
+  task.measure = measure;
+  sweepTasksAvx2(s, &task, 1);
+  rho2 = task.rho2;
+  move2 = task.move2;
+}
+
 }  // namespace detail
+
+void applySweeps(const JointSweep& s, std::span<SweepJob> jobs, std::uint64_t& flops) {
+  const std::size_t m = static_cast<std::size_t>(s.count);
+  const auto loop = detail::hasAvx2() ? detail::sweepTasksAvx2 : detail::sweepTasksBaseline;
+  // The point loop's tasks in chunks on the stack (no allocation).
+  constexpr std::size_t kChunk = 32;
+  detail::SweepTask tasks[kChunk];
+  for (std::size_t first = 0; first < jobs.size(); first += kChunk) {
+    const std::size_t count = std::min(kChunk, jobs.size() - first);
+    for (std::size_t t = 0; t < count; ++t) {
+      SweepJob& job = jobs[first + t];
+      tasks[t].in = job.points.data()->data();
+      tasks[t].n = job.points.size();
+      tasks[t].out = job.out.data()->data();
+      tasks[t].measure = job.measure;
+    }
+    loop(s, tasks, count);
+    for (std::size_t t = 0; t < count; ++t) {
+      SweepJob& job = jobs[first + t];
+      const std::size_t n = job.points.size();
+      flops += n * (kFlopsRho + m * (kFlopsAffinePoint + (job.measure ? kFlopsMovePoint : 0)));
+      if (job.measure) job.max_move = std::sqrt(tasks[t].move2);
+      const double rho = std::sqrt(tasks[t].rho2);
+      const double radius_out = job.radius + s.radius_per_rho * rho + s.radius_offset;
+      // The rounding budget (rounding.hpp): the output contains the exact swept volume of the
+      // double inputs, and norm_bound is a true bound on the output points' norms for the next
+      // step.
+      job.result.radius = rounding::sweepRadius(radius_out, s.budget, job.norm_bound, rho);
+      job.result.norm_bound =
+          rounding::sweepNormBound(s.linear_norm, job.norm_bound, s.translation_norm);
+    }
+  }
+}
 
 SweepOutput applySweep(const JointSweep& s, std::span<const Vec3> points, double radius,
                        double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
                        double* max_move) {
-  const std::size_t n = points.size();
-  const std::size_t m = static_cast<std::size_t>(s.count);
-  double max_rho2 = 0.0;
-  double max_move2 = 0.0;
-  (detail::hasAvx2() ? detail::sweepPointsAvx2 : detail::sweepPointsBaseline)(
-      s, points.data()->data(), n, out.data()->data(), max_move != nullptr, max_rho2, max_move2);
-  flops += n * (kFlopsRho + m * (kFlopsAffinePoint + (max_move ? kFlopsMovePoint : 0)));
-  if (max_move) *max_move = std::sqrt(max_move2);
-  const double rho = std::sqrt(max_rho2);
-  const double radius_out = radius + s.radius_per_rho * rho + s.radius_offset;
-  SweepOutput result;
-  // The rounding budget (rounding.hpp): the output contains the exact swept volume of the double
-  // inputs, and norm_bound is a true bound on the output points' norms for the next step.
-  result.radius = rounding::sweepRadius(radius_out, s.budget, norm_bound, rho);
-  result.norm_bound = rounding::sweepNormBound(s.linear_norm, norm_bound, s.translation_norm);
-  return result;
+  SweepJob job;
+  job.points = points;
+  job.radius = radius;
+  job.norm_bound = norm_bound;
+  job.out = out;
+  job.measure = max_move != nullptr;
+  applySweeps(s, {&job, 1}, flops);
+  if (max_move) *max_move = job.max_move;
+  return job.result;
 }
 
 }  // namespace ssch

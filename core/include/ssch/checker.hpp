@@ -128,6 +128,22 @@ class Checker {
   std::vector<Vec3> points_;  // this cycle's swept points (last cycle's until sweepAll)
   bool has_previous_ = false;
 
+  // Every step of the volume chains (input volume, output volume), grouped in batches by the
+  // frame swept out of, children before parents; the jobs of one batch, and their volumes.
+  struct SweepStep {
+    int in = 0;
+    int out = 0;
+  };
+  struct SweepBatch {
+    int frame = 0;
+    int begin = 0;  ///< range in sweep_steps_
+    int end = 0;
+  };
+  std::vector<SweepStep> sweep_steps_;
+  std::vector<SweepBatch> sweep_batches_;
+  std::vector<SweepJob> sweep_jobs_;
+  std::vector<int> job_volumes_;
+
   std::vector<Pose> origin_;               // per frame
   std::vector<Interval> frame_intervals_;  // per frame
   std::vector<JointSweep> joint_sweeps_;   // per frame

@@ -75,7 +75,37 @@ SweepOutput applySweep(const JointSweep& sweep, std::span<const Vec3> points, do
                        double norm_bound, std::span<Vec3> out, std::uint64_t& flops,
                        double* max_move = nullptr);
 
+/// One volume of a batch for applySweeps: applySweep's arguments and results.
+struct SweepJob {
+  std::span<const Vec3> points;  ///< input points, largest norm at most `norm_bound`
+  double radius = 0.0;
+  double norm_bound = 0.0;
+  std::span<Vec3> out;    ///< sweep.count * points.size() points, as for applySweep
+  bool measure = false;   ///< eq. 30: `out` holds the previous output, max_move receives the move
+  SweepOutput result;     ///< set by applySweeps
+  double max_move = 0.0;  ///< set by applySweeps when `measure`, as applySweep's *max_move
+};
+
+/// applySweep for several volumes swept by the same joint sweep (disjoint inputs and outputs):
+/// results bit for bit those of one applySweep per job, and the same FLOPs, but the sweep's maps
+/// are set up once for all jobs.
+void applySweeps(const JointSweep& sweep, std::span<SweepJob> jobs, std::uint64_t& flops);
+
 namespace detail {
+/// One job of applySweeps as its point loop sees it: n input points at `in`, the outputs at `out`;
+/// the loop writes max rho^2 and, with `measure`, eq. 30's max squared move.
+struct SweepTask {
+  const double* in = nullptr;
+  std::size_t n = 0;
+  double* out = nullptr;
+  bool measure = false;
+  double rho2 = 0.0;
+  double move2 = 0.0;
+};
+/// The point loop of applySweeps in its two implementations; sweepTasksAvx2 must only be called
+/// when detail::hasAvx2().
+void sweepTasksBaseline(const JointSweep& sweep, SweepTask* tasks, std::size_t count);
+void sweepTasksAvx2(const JointSweep& sweep, SweepTask* tasks, std::size_t count);
 /// applySweep's point loop in its two implementations (exposed for the test that compares them;
 /// see detail::supportIndexBaseline in ssch.hpp): rho^2 and eq. 30's squared move, maximised.
 /// sweepPointsAvx2 must only be called when detail::hasAvx2().
