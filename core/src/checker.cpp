@@ -154,10 +154,11 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
   states_.assign(pairs_.size(), GjkState{});
   begun_.assign(pairs_.size(), kNever);
   for (const BodyPair& pair : pairs_) {
-    const std::size_t na = volumes_[pair.volume_a].count;
-    const std::size_t nb = volumes_[pair.volume_b].count;
-    worst_begin_.push_back(gjkWorstCaseBeginFlops(na, nb));
-    worst_iteration_.push_back(gjkWorstCaseIterationFlops(na, nb));
+    const SweptVolume& a = volumes_[pair.volume_a];
+    const SweptVolume& b = volumes_[pair.volume_b];
+    slots_.push_back({pair.volume_a, pair.volume_b, points_.data() + a.offset,
+                      points_.data() + b.offset, gjkWorstCaseBeginFlops(a.count, b.count),
+                      gjkWorstCaseIterationFlops(a.count, b.count)});
   }
 }
 
@@ -246,19 +247,22 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
 }
 
 // Inlined into runRealtime's two loops: it runs a few hundred times per cycle, and a call of its
-// own cost about a fifth of its instructions (callgrind).
+// own cost about a fifth of its instructions (callgrind). Everything it needs of the pair is in
+// one PairSlot, since the calls into gjk.cpp make the compiler reload every member it uses.
 [[gnu::always_inline]] inline bool Checker::stepPair(int p, std::uint64_t& remaining,
                                                      CycleResult& result) {
+  const PairSlot& slot = slots_[p];
   GjkState& state = states_[p];
   const bool begun = begun_[p] == cycle_number_;
   // The step's worst case must fit what is left of the budget.
-  if ((begun ? worst_iteration_[p] : worst_begin_[p]) > remaining) return false;
-  const BodyPair& pair = pairs_[p];
-  const SschView a = sweptVolume(pair.volume_a);
-  const SschView b = sweptVolume(pair.volume_b);
+  if ((begun ? slot.worst_iteration : slot.worst_begin) > remaining) return false;
+  const SweptVolume& va = volumes_[slot.volume_a];
+  const SweptVolume& vb = volumes_[slot.volume_b];
+  const SschView a = {std::span<const Vec3>(slot.points_a, va.count), va.radius};
+  const SschView b = {std::span<const Vec3>(slot.points_b, vb.count), vb.radius};
   const std::uint64_t before = begun ? state.flops : 0;
   if (!begun) {
-    gjkBegin(state, a, b, volumes_[pair.volume_a].norm_bound, volumes_[pair.volume_b].norm_bound);
+    gjkBegin(state, a, b, va.norm_bound, vb.norm_bound);
     begun_[p] = cycle_number_;
   } else {
     gjkIterate(state, a, b, settings_.gjk);
@@ -287,10 +291,11 @@ void Checker::runPlain(CycleResult& result) {
 }
 
 void Checker::runRealtime(CycleResult& result) {
+  const std::size_t count = pairs_.size();  // a local: the loops call into gjk.cpp
   if (!has_previous_) {
     std::fill(bounds_.begin(), bounds_.end(), 0.0);  // no valid bound yet (paper Fig. 10)
   } else {
-    for (std::size_t p = 0; p < pairs_.size(); ++p) {  // eq. 31
+    for (std::size_t p = 0; p < count; ++p) {  // eq. 31
       const BodyPair& pair = pairs_[p];
       const double shrink = volumes_[pair.volume_a].change + volumes_[pair.volume_b].change;
       // eq. 31 with its rounding allowance (rounding.hpp).
@@ -304,7 +309,7 @@ void Checker::runRealtime(CycleResult& result) {
         begun_[p] = cycle_number_;
       }
     }
-    result.sweep_flops += kFlopsBoundUpdate * pairs_.size();
+    result.sweep_flops += kFlopsBoundUpdate * count;
   }
   std::uint64_t remaining = settings_.budget_flops;
   const double safe = settings_.safety_distance;
@@ -312,16 +317,16 @@ void Checker::runRealtime(CycleResult& result) {
     return begun_[p] == cycle_number_ && states_[p].converged;
   };
   // 3c: pairs not proven safe first, each until proven, converged, or out of budget.
-  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+  for (std::size_t p = 0; p < count; ++p) {
     while (bounds_[p] <= safe && !converged(p)) {
       if (!stepPair(static_cast<int>(p), remaining, result)) return;
     }
   }
   // 3d: one step per pair, round robin, while the budget lasts and some pair can improve.
   std::size_t idle = 0;
-  while (idle < pairs_.size()) {
+  while (idle < count) {
     const std::size_t p = round_robin_;
-    round_robin_ = p + 1 == pairs_.size() ? 0 : p + 1;
+    round_robin_ = p + 1 == count ? 0 : p + 1;
     if (converged(p)) {
       ++idle;
       continue;

@@ -160,9 +160,18 @@ class Checker {
   std::vector<double> bounds_;        // D per pair
   std::vector<GjkState> states_;      // per pair, persistent across cycles
   std::vector<std::uint64_t> begun_;  // cycle number in which the pair's state last began
-  // Per pair, gjkWorstCaseBeginFlops and gjkWorstCaseIterationFlops of its point counts (fixed).
-  std::vector<std::uint64_t> worst_begin_;
-  std::vector<std::uint64_t> worst_iteration_;
+  // Per pair, what a GJK step needs besides the volumes' radii and bounds (fixed at construction):
+  // its volumes, their first points in points_, and gjkWorstCaseBeginFlops and
+  // gjkWorstCaseIterationFlops of their point counts.
+  struct PairSlot {
+    int volume_a = 0;
+    int volume_b = 0;
+    const Vec3* points_a = nullptr;
+    const Vec3* points_b = nullptr;
+    std::uint64_t worst_begin = 0;
+    std::uint64_t worst_iteration = 0;
+  };
+  std::vector<PairSlot> slots_;
   std::uint64_t cycle_number_ = 0;
   std::size_t round_robin_ = 0;
 };

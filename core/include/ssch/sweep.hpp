@@ -94,13 +94,15 @@ void applySweeps(const JointSweep& sweep, std::span<SweepJob> jobs, std::uint64_
 namespace detail {
 /// One job of applySweeps as its point loop sees it: n input points at `in`, the outputs at `out`;
 /// the loop writes max rho^2 and, with `measure`, eq. 30's max squared move.
+/// (No default member initializers: applySweeps keeps a chunk of them on the stack, which would
+/// then be zeroed on every call.)
 struct SweepTask {
-  const double* in = nullptr;
-  std::size_t n = 0;
-  double* out = nullptr;
-  bool measure = false;
-  double rho2 = 0.0;
-  double move2 = 0.0;
+  const double* in;
+  std::size_t n;
+  double* out;
+  bool measure;
+  double rho2;
+  double move2;
 };
 /// The point loop of applySweeps in its two implementations; sweepTasksAvx2 must only be called
 /// when detail::hasAvx2().
