@@ -260,21 +260,18 @@ bool tryVertex(GjkState& s, const SschView& a, const SschView& b, std::uint32_t 
     if (s.index_a[k] == va && s.index_b[k] == vb) return false;
   }
   Vec3 w[GjkState::kMaxSimplex];
-  std::uint32_t ia[GjkState::kMaxSimplex];
-  std::uint32_t ib[GjkState::kMaxSimplex];
+  // Whole-array copies (one move each) rather than simplex_size entries (a variable-length copy).
+  std::array<std::uint32_t, GjkState::kMaxSimplex> ia = s.index_a;
+  std::array<std::uint32_t, GjkState::kMaxSimplex> ib = s.index_b;
   const int size = s.simplex_size + 1;
-  for (int k = 0; k < s.simplex_size; ++k) {
-    ia[k] = s.index_a[k];
-    ib[k] = s.index_b[k];
-    w[k] = a.points[ia[k]] - b.points[ib[k]];
-  }
+  for (int k = 0; k < s.simplex_size; ++k) w[k] = a.points[ia[k]] - b.points[ib[k]];
   ia[size - 1] = va;
   ib[size - 1] = vb;
   w[size - 1] = a.points[va] - b.points[vb];
   s.flops += kFlopsVertex * size;
   const Closest c = closestOfSimplex(w, size, s.flops);
   if (!(c.distance2 < s.closest.squaredNorm())) return false;
-  adoptClosest(s, ia, ib, c);
+  adoptClosest(s, ia.data(), ib.data(), c);
   if (c.distance2 == 0.0) {
     s.hull_lower = 0.0;
     s.converged = true;  // the origin is in the simplex: the hulls overlap
@@ -307,16 +304,12 @@ void gjkBegin(GjkState& s, const SschView& a, const SschView& b, double norm_bou
     s.index_b[0] = 0;
   }
   Vec3 w[GjkState::kMaxSimplex];
-  std::uint32_t ia[GjkState::kMaxSimplex];
-  std::uint32_t ib[GjkState::kMaxSimplex];
+  const std::array<std::uint32_t, GjkState::kMaxSimplex> ia = s.index_a;  // as in tryVertex
+  const std::array<std::uint32_t, GjkState::kMaxSimplex> ib = s.index_b;
   const int size = s.simplex_size;
-  for (int k = 0; k < size; ++k) {
-    ia[k] = s.index_a[k];
-    ib[k] = s.index_b[k];
-    w[k] = a.points[ia[k]] - b.points[ib[k]];
-  }
+  for (int k = 0; k < size; ++k) w[k] = a.points[ia[k]] - b.points[ib[k]];
   s.flops += kFlopsVertex * size;
-  adoptClosest(s, ia, ib, closestOfSimplex(w, size, s.flops));
+  adoptClosest(s, ia.data(), ib.data(), closestOfSimplex(w, size, s.flops));
   if (s.closest.squaredNorm() == 0.0) s.converged = true;  // the hulls overlap
 }
 
