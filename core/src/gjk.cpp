@@ -70,7 +70,8 @@ void keepCloser(Closest& best, const Closest& candidate) {
 // itself (triangles): rounding then scales with the small distances near the origin, not with the
 // size of the simplex, which keeps the direction of v accurate when a long, thin simplex passes
 // close to the origin (the next support point, and so GJK's progress, depend on that direction).
-Closest closestSegment(const Vec3* w, int i0, int i1, std::uint64_t& flops) {
+[[gnu::always_inline]] inline Closest closestSegment(const Vec3* w, int i0, int i1,
+                                                     std::uint64_t& flops) {
   flops += kFlopsSegment;
   // Parametrise from the endpoint nearer to the origin (see above).
   const bool swap = w[i1].squaredNorm() < w[i0].squaredNorm();
@@ -197,7 +198,11 @@ Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
   return best;
 }
 
-Closest closestOfSimplex(const Vec3* w, int size, std::uint64_t& flops) {
+// Inlined into gjkBegin and tryVertex, with the segment case (most simplices gjkBegin starts from
+// have one or two vertices): a call and a Closest returned through memory per step cost more than
+// the segment's own arithmetic (callgrind).
+[[gnu::always_inline]] inline Closest closestOfSimplex(const Vec3* w, int size,
+                                                       std::uint64_t& flops) {
   switch (size) {
     case 1:
       return closestVertex(w, 0);
