@@ -196,7 +196,7 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
     const auto& joint = kinematics_.frame(f).joint;
     frame_moved_[f] = !swept_ || (joint && !sameBits(frame_intervals_[f], prepared_[f]));
     if (joint && frame_moved_[f]) {
-      joint_sweeps_[f] = prepareJointSweep(*joint, frame_intervals_[f], origin_[f], flops);
+      prepareJointSweep(*joint, frame_intervals_[f], origin_[f], flops, joint_sweeps_[f]);
       prepared_[f] = frame_intervals_[f];
     }
   }

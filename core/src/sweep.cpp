@@ -79,10 +79,14 @@ JointSweep prepareFixed(const Pose& origin) {
   return s;
 }
 
-JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const Pose& origin,
-                             std::uint64_t& flops) {
+void prepareJointSweep(const Joint& joint, const Interval& interval, const Pose& origin,
+                       std::uint64_t& flops, JointSweep& s) {
   using Kind = SweepOperator::Kind;
-  JointSweep s;
+  // Every member but the maps beyond `count` (never read) is set anew.
+  s.radius_per_rho = 0.0;
+  s.radius_offset = 0.0;
+  s.translation_norm = 0.0;
+  s.full_circle = false;
   s.count = sweepMultiplier(joint.sweep);
   s.axis = joint.axis.normalized();
   const double lo = interval.lo;
@@ -101,7 +105,7 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
     s.budget =
         rounding::sweepBudget(rounding::SweepFormula::kPrismatic, lo, hi, s.translation_norm);
     s.linear_norm = rounding::mapGainBound(1.0);
-    return s;
+    return;
   }
   const Matrix3 axial = s.axis * s.axis.transpose();
   const Matrix3 radial = identity - axial;
@@ -166,6 +170,12 @@ JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const
   s.budget = rounding::sweepBudget(revoluteFormula(joint.sweep.kind, s.full_circle), lo, hi,
                                    s.translation_norm);
   s.linear_norm = rounding::mapGainBound(gain);
+}
+
+JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const Pose& origin,
+                             std::uint64_t& flops) {
+  JointSweep s;
+  prepareJointSweep(joint, interval, origin, flops, s);
   return s;
 }
 

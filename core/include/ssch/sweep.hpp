@@ -56,6 +56,10 @@ struct JointSweep {
 /// Prepares a moving joint's sweep over `interval`, followed by the fixed transform `origin`.
 JointSweep prepareJointSweep(const Joint& joint, const Interval& interval, const Pose& origin,
                              std::uint64_t& flops);
+/// The same, written into `sweep` (the checker's per-frame sweeps are prepared in place: a
+/// JointSweep holds ten maps, and copying one cost about as much as preparing a circ1 joint).
+void prepareJointSweep(const Joint& joint, const Interval& interval, const Pose& origin,
+                       std::uint64_t& flops, JointSweep& sweep);
 
 /// A fixed frame (eq. 18) as a sweep with one affine map.
 JointSweep prepareFixed(const Pose& origin);
