@@ -28,8 +28,8 @@ inline Pair max(Pair a, Pair b) {
 }
 
 /// W consecutive packed xyz points at p (3 W doubles, any alignment) as coordinate vectors
-/// (lane j = point j), for W = 2 (Pair) and W = 4 (32-byte vectors): three or six 16-byte loads
-/// and in-lane shuffles instead of 3 W single loads and inserts. Pure data movement, so the lanes
+/// (lane j = point j), for W = 2 (Pair) and W = 4 (32-byte vectors): three 16- or 32-byte loads
+/// and shuffles instead of 3 W single loads and inserts. Pure data movement, so the lanes
 /// hold exactly the coordinates a lane-by-lane gather would.
 template <typename V, int W>
 [[gnu::always_inline]] inline void loadPoints(const double* p, V& x, V& y, V& z) {
@@ -43,17 +43,17 @@ template <typename V, int W>
     z = __builtin_shufflevector(m1, m2, 0, 3);
   } else {
     static_assert(W == 4);
-    // Points 0-1 in h0 h1 h2, points 2-3 in h3 h4 h5, each laid out as for W = 2.
-    Pair h0, h1, h2, h3, h4, h5;
-    std::memcpy(&h0, p, sizeof h0);
-    std::memcpy(&h1, p + 2, sizeof h1);
-    std::memcpy(&h2, p + 4, sizeof h2);
-    std::memcpy(&h3, p + 6, sizeof h3);
-    std::memcpy(&h4, p + 8, sizeof h4);
-    std::memcpy(&h5, p + 10, sizeof h5);
-    const V a = __builtin_shufflevector(h0, h3, 0, 1, 2, 3);  // (x0 y0 x2 y2)
-    const V b = __builtin_shufflevector(h1, h4, 0, 1, 2, 3);  // (z0 x1 z2 x3)
-    const V c = __builtin_shufflevector(h2, h5, 0, 1, 2, 3);  // (y1 z1 y3 z3)
+    // Three 32-byte loads (x0 y0 z0 x1) (y1 z1 x2 y2) (z2 x3 y3 z3), then two blends and one
+    // cross-half move give the pairs of points 0-1 and 2-3 laid out as for W = 2, one pair per
+    // half (six 16-byte loads and three inserts before: a fifth of the instructions of a sweep
+    // or support scan group, callgrind).
+    V m0, m1, m2;
+    std::memcpy(&m0, p, sizeof m0);
+    std::memcpy(&m1, p + 4, sizeof m1);
+    std::memcpy(&m2, p + 8, sizeof m2);
+    const V a = __builtin_shufflevector(m0, m1, 0, 1, 6, 7);  // (x0 y0 x2 y2)
+    const V b = __builtin_shufflevector(m0, m2, 2, 3, 4, 5);  // (z0 x1 z2 x3)
+    const V c = __builtin_shufflevector(m1, m2, 0, 1, 6, 7);  // (y1 z1 y3 z3)
     x = __builtin_shufflevector(a, b, 0, 5, 2, 7);
     y = __builtin_shufflevector(a, c, 1, 4, 3, 6);
     z = __builtin_shufflevector(b, c, 0, 5, 2, 7);
@@ -72,18 +72,15 @@ template <typename V, int W>
     std::memcpy(p + 4, &m2, sizeof m2);
   } else {
     static_assert(W == 4);
-    const V a = __builtin_shufflevector(x, y, 0, 4, 2, 6);  // (x0 y0 x2 y2)
-    const V b = __builtin_shufflevector(z, x, 0, 5, 2, 7);  // (z0 x1 z2 x3)
-    const V c = __builtin_shufflevector(y, z, 1, 5, 3, 7);  // (y1 z1 y3 z3)
-    const Pair h0 = __builtin_shufflevector(a, a, 0, 1), h1 = __builtin_shufflevector(b, b, 0, 1),
-               h2 = __builtin_shufflevector(c, c, 0, 1), h3 = __builtin_shufflevector(a, a, 2, 3),
-               h4 = __builtin_shufflevector(b, b, 2, 3), h5 = __builtin_shufflevector(c, c, 2, 3);
-    std::memcpy(p, &h0, sizeof h0);
-    std::memcpy(p + 2, &h1, sizeof h1);
-    std::memcpy(p + 4, &h2, sizeof h2);
-    std::memcpy(p + 6, &h3, sizeof h3);
-    std::memcpy(p + 8, &h4, sizeof h4);
-    std::memcpy(p + 10, &h5, sizeof h5);
+    const V a = __builtin_shufflevector(x, y, 0, 4, 2, 6);   // (x0 y0 x2 y2)
+    const V b = __builtin_shufflevector(z, x, 0, 5, 2, 7);   // (z0 x1 z2 x3)
+    const V c = __builtin_shufflevector(y, z, 1, 5, 3, 7);   // (y1 z1 y3 z3)
+    const V m0 = __builtin_shufflevector(a, b, 0, 1, 4, 5);  // (x0 y0 z0 x1)
+    const V m1 = __builtin_shufflevector(c, a, 0, 1, 6, 7);  // (y1 z1 x2 y2)
+    const V m2 = __builtin_shufflevector(b, c, 2, 3, 6, 7);  // (z2 x3 y3 z3)
+    std::memcpy(p, &m0, sizeof m0);
+    std::memcpy(p + 4, &m1, sizeof m1);
+    std::memcpy(p + 8, &m2, sizeof m2);
   }
 }
 
