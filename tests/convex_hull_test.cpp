@@ -2,10 +2,14 @@
 // form: the same point set in another order gives the same hull, bit for bit.
 #include "ssch/convex_hull.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "test_random.hpp"
@@ -116,6 +120,94 @@ TEST(ConvexHull, TheSamePointsInAnyOrderGiveTheSameHull) {
       expectSameHull(convexHull(points), reference);
     }
   }
+}
+
+/// `count` points strictly inside conv `corners` (a solid), checked with exact predicates: inside
+/// its corners' tetrahedron of largest volume, at weights that differ per point. None when one
+/// is not (a solid thin only by the rounding of its coordinates has no double inside it there).
+std::vector<Vec3> interiorPoints(const std::vector<Vec3>& corners, std::size_t count) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const auto cgal = [](const Vec3& p) { return Kernel::Point_3(p.x(), p.y(), p.z()); };
+  const std::size_t m = corners.size();
+  std::array<Vec3, 4> t;
+  double largest = -1.0;
+  for (std::size_t a = 0; a < m; ++a) {
+    for (std::size_t b = a + 1; b < m; ++b) {
+      for (std::size_t c = b + 1; c < m; ++c) {
+        for (std::size_t d = c + 1; d < m; ++d) {
+          const double volume = std::abs((corners[b] - corners[a])
+                                             .cross(corners[c] - corners[a])
+                                             .dot(corners[d] - corners[a]));
+          if (volume > largest) {
+            largest = volume;
+            t = {corners[a], corners[b], corners[c], corners[d]};
+          }
+        }
+      }
+    }
+  }
+  std::vector<Vec3> inside;
+  for (std::size_t k = 0; inside.size() < count; ++k) {
+    const double w[4] = {1.0 + static_cast<double>(k), 2.0, 3.0, 4.0};
+    const double sum = w[0] + w[1] + w[2] + w[3];
+    const Vec3 q = (w[0] * t[0] + w[1] * t[1] + w[2] * t[2] + w[3] * t[3]) / sum;
+    // Strictly inside: on the same side of each face as the opposite corner.
+    for (int f = 0; f < 4; ++f) {
+      const auto face = [&](const Vec3& x) {
+        return CGAL::orientation(cgal(t[(f + 1) % 4]), cgal(t[(f + 2) % 4]), cgal(t[(f + 3) % 4]),
+                                 cgal(x));
+      };
+      if (face(q) != face(t[f])) return {};
+    }
+    inside.push_back(q);
+  }
+  return inside;
+}
+
+// Solids of at most kSmallHullPoints points take the brute-force path, larger ones CGAL's
+// quickhull; points strictly inside change no hull, so padding a small set with them past the
+// threshold must give the same hull, bit for bit. The sets are the degenerate ones the fitter
+// makes: coplanar facets and collinear edge points (grid points), corners of a box with copies,
+// points on a segment or a rectangle moved by a central-difference step, and random points.
+TEST(ConvexHull, SmallSolidsGiveQuickhullsHull) {
+  test::Random random(11);
+  std::array<int, 5> compared{};
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = random.integer(4, static_cast<int>(kSmallHullPoints));
+    std::vector<Vec3> points;
+    const int kind = trial % 5;
+    const Vec3 base = random.inBox(1.0);
+    const Vec3 u = random.inBox(1.0);
+    const Vec3 v = random.inBox(1.0);
+    for (int i = 0; i < n; ++i) {
+      Vec3 p;
+      if (kind == 0) {
+        p = random.inBox(1.0);
+      } else if (kind == 1) {  // a 3 x 3 x 3 grid: coplanar facets, points on edges
+        p = Vec3(random.integer(0, 2), random.integer(0, 2), random.integer(0, 2)) * 0.5;
+      } else if (kind == 2) {  // box corners and their copies
+        p = Vec3(random.integer(0, 1), random.integer(0, 1), random.integer(0, 1)) - base;
+      } else if (kind == 3) {  // a segment's points, two moved off it by a tiny step
+        p = base + random.integer(0, 3) / 3.0 * u;
+        if (i < 2) p[random.integer(0, 2)] += (i ? -1e-6 : 1e-6);
+      } else {  // a rectangle's corners and copies, one moved off its plane
+        p = base + random.integer(0, 1) * u + random.integer(0, 1) * v;
+        if (i == 0) p[random.integer(0, 2)] += 1e-6;
+      }
+      points.push_back(p);
+    }
+    const ConvexHull small = convexHull(points);
+    ASSERT_LE(small.corners.size(), kSmallHullPoints);
+    if (small.dimension != 3) continue;
+    const std::vector<Vec3> inside = interiorPoints(small.corners, kSmallHullPoints + 1);
+    if (inside.empty()) continue;
+    ++compared[kind];
+    std::vector<Vec3> padded = points;
+    padded.insert(padded.end(), inside.begin(), inside.end());
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expectSameHull(small, convexHull(padded));
+  }
+  for (int kind = 0; kind < 5; ++kind) EXPECT_GT(compared[kind], 300) << "kind " << kind;
 }
 
 }  // namespace

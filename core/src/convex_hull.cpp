@@ -7,6 +7,8 @@
 #include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <iterator>
 #include <utility>
 
@@ -171,8 +173,110 @@ Polytope facetsOf(const std::vector<Point3>& points) {
   return out;
 }
 
+// facetsOf for at most kSmallHullPoints points, without CGAL's quickhull: every supporting plane
+// through three of the points is found by brute force (its points are those exactly on it, the
+// others all on one side), and its facet is gift-wrapped through its corners. The facets are the
+// maximal coplanar point sets and their corners the extreme points of those sets, both fixed by
+// the point set alone, so the result is facetsOf's, bit for bit (convex_hull_test compares the
+// two on degenerate sets): on the SSCHs of a few points that the fitter measures thousands of
+// times per body (volume.hpp), quickhull's set-up and its exact fallbacks on near-ties dominated.
+// `points` are sorted and distinct, not all coplanar; a facet's corner indices are into them.
+Polytope smallFacetsOf(const std::vector<Point3>& points) {
+  const int m = static_cast<int>(points.size());
+  struct Plane {
+    std::uint32_t on = 0;  ///< the points on it, as bits
+    int inner = -1;        ///< a point strictly inside
+    std::vector<int> corners;
+  };
+  std::vector<Plane> planes;
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      for (int k = j + 1; k < m; ++k) {
+        Plane plane;
+        // i, j, k are on it; their orientation tests would be exact zeros, which the filter
+        // cannot certify and leaves to exact arithmetic.
+        plane.on = std::uint32_t{1} << i | std::uint32_t{1} << j | std::uint32_t{1} << k;
+        // A facet is found from every non-collinear triple of its points: keep it once.
+        if (std::any_of(planes.begin(), planes.end(),
+                        [&](const Plane& p) { return (p.on & plane.on) == plane.on; })) {
+          continue;
+        }
+        if (CGAL::collinear(points[i], points[j], points[k])) continue;
+        bool positive = false;
+        bool negative = false;
+        for (int l = 0; l < m && !(positive && negative); ++l) {
+          if (l == i || l == j || l == k) continue;
+          switch (CGAL::orientation(points[i], points[j], points[k], points[l])) {
+            case CGAL::ZERO:
+              plane.on |= std::uint32_t{1} << l;
+              break;
+            case CGAL::POSITIVE:
+              positive = true;
+              plane.inner = l;
+              break;
+            default:
+              negative = true;
+              plane.inner = l;
+          }
+        }
+        if (positive && negative) continue;  // not a supporting plane
+        planes.push_back(std::move(plane));
+      }
+    }
+  }
+  // Gift wrapping from the smallest point on the plane (the lexicographic minimum of a point set
+  // is a corner of its hull), counterclockwise seen from outside: the next corner t after c has
+  // every other point x of the facet on its left, orientation(c, t, x, inner) negative; of points
+  // collinear with c and t, the farthest from c.
+  for (Plane& plane : planes) {
+    const Point3& inner = points[plane.inner];
+    const int start = std::countr_zero(plane.on);
+    for (int c = start;;) {
+      plane.corners.push_back(c);
+      int t = -1;
+      for (int x = 0; x < m; ++x) {
+        if (x == c || !(plane.on >> x & 1)) continue;
+        if (t < 0) {
+          t = x;
+          continue;
+        }
+        const CGAL::Orientation side = CGAL::orientation(points[c], points[t], points[x], inner);
+        if (side == CGAL::POSITIVE ||
+            (side == CGAL::ZERO &&
+             CGAL::collinear_are_ordered_along_line(points[c], points[t], points[x]))) {
+          t = x;
+        }
+      }
+      c = t;
+      if (c == start) break;
+    }
+  }
+  // Facets in the order of their corner lists; the neighbour across the edge a -> b is the other
+  // facet whose plane holds both a and b (only the two facets at an edge contain it).
+  std::sort(planes.begin(), planes.end(),
+            [](const Plane& l, const Plane& r) { return l.corners < r.corners; });
+  Polytope out;
+  for (const Point3& p : points) out.vertex.push_back(toVec(p));
+  for (std::size_t f = 0; f < planes.size(); ++f) {
+    HullFacet facet;
+    facet.corners = planes[f].corners;
+    const std::size_t n = facet.corners.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t edge =
+          std::uint32_t{1} << facet.corners[i] | std::uint32_t{1} << facet.corners[(i + 1) % n];
+      int across = -1;
+      for (std::size_t g = 0; g < planes.size(); ++g) {
+        if (g != f && (planes[g].on & edge) == edge) across = static_cast<int>(g);
+      }
+      facet.neighbour.push_back(across);
+    }
+    out.facets.push_back(std::move(facet));
+  }
+  return out;
+}
+
 ConvexHull solidHull(const std::vector<Point3>& points) {
-  Polytope polytope = facetsOf(points);
+  Polytope polytope = points.size() <= kSmallHullPoints ? smallFacetsOf(points) : facetsOf(points);
   // Keep the vertices that are corners of some facet (CGAL may keep points inside a facet or an
   // edge); ranks stay in the same order, so the canonical facet order is unchanged.
   std::vector<int> index(polytope.vertex.size(), -1);

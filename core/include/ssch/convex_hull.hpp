@@ -7,6 +7,7 @@
 // containing the corners of conv(vertices) contains every vertex).
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct ConvexHull {
   /// dimension 3: the facets, sorted by their corner lists.
   std::vector<HullFacet> facets;
 };
+
+/// Solids of at most this many distinct points are found by brute force over the planes through
+/// three of them (convex_hull.cpp), larger ones by CGAL's quickhull; the result is the same.
+inline constexpr std::size_t kSmallHullPoints = 12;
 
 /// The hull of `points` (finite, at least one). The dimension and the combinatorics are exact
 /// for the double inputs.
