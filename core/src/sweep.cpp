@@ -365,28 +365,32 @@ void sweepTasksAvx2(const JointSweep& s, SweepTask* tasks, std::size_t count) {
 }
 #endif
 
-void sweepPointsBaseline(const JointSweep& s, const double* in, std::size_t n, double* dst,
-                         bool measure, double& rho2, double& move2) {
+namespace {
+
+// One task through `loop` (sweepTasksBaseline or sweepTasksAvx2).
+void sweepOne(void (*loop)(const JointSweep&, SweepTask*, std::size_t), const JointSweep& s,
+              const double* in, std::size_t n, double* dst, bool measure, double& rho2,
+              double& move2) {
   SweepTask task;
   task.in = in;
   task.n = n;
   task.out = dst;
   task.measure = measure;
-  sweepTasksBaseline(s, &task, 1);
+  loop(s, &task, 1);
   rho2 = task.rho2;
   move2 = task.move2;
 }
 
+}  // namespace
+
+void sweepPointsBaseline(const JointSweep& s, const double* in, std::size_t n, double* dst,
+                         bool measure, double& rho2, double& move2) {
+  sweepOne(sweepTasksBaseline, s, in, n, dst, measure, rho2, move2);
+}
+
 void sweepPointsAvx2(const JointSweep& s, const double* in, std::size_t n, double* dst,
                      bool measure, double& rho2, double& move2) {
-  SweepTask task;
-  task.in = in;
-  task.n = n;
-  task.out = dst;
-  task.measure = measure;
-  sweepTasksAvx2(s, &task, 1);
-  rho2 = task.rho2;
-  move2 = task.move2;
+  sweepOne(sweepTasksAvx2, s, in, n, dst, measure, rho2, move2);
 }
 
 }  // namespace detail
