@@ -178,7 +178,8 @@ TEST(FitInitialGuess, BoxStartsAreTheBoundingBoxAndItsMidRectangle) {
   for (const Vec3& p : boxMesh(half, 6)) rotated.push_back(rotation * p + Vec3(0.3, -0.2, 0.1));
   for (const bool turned : {false, true}) {
     const FitObjective objective(convexHull(turned ? rotated : boxMesh(half, 6)).corners);
-    const std::vector<InitialGuess> corners = boxStarts(objective, 8);
+    const std::vector<InitialGuess> corners =
+        boxStarts(objective, 8, boxFrames(objective.targets()));
     ASSERT_FALSE(corners.empty());
     EXPECT_EQ(corners.front().restart, kBoxStart);  // CGAL's OBB comes first
     for (const InitialGuess& g : corners) {
@@ -194,7 +195,7 @@ TEST(FitInitialGuess, BoxStartsAreTheBoundingBoxAndItsMidRectangle) {
     }
     // The optimal OBB of a box is the box (CGAL's search is heuristic: 1e-6).
     EXPECT_NEAR(corners.front().volume, box, 1e-6 * box) << (turned ? "rotated" : "aligned");
-    const std::vector<InitialGuess> slabs = boxStarts(objective, 4);
+    const std::vector<InitialGuess> slabs = boxStarts(objective, 4, boxFrames(objective.targets()));
     const double a = half.x(), b = half.y(), c = half.z();
     const double slab = 8 * a * b * c + std::numbers::pi * c * c * (2 * a + 2 * b) +
                         4.0 / 3.0 * std::numbers::pi * c * c * c;
@@ -206,7 +207,7 @@ TEST(FitInitialGuess, BoxStartsAreTheBoundingBoxAndItsMidRectangle) {
   // The axis-aligned box: the start in the body's own axes (or an equal earlier one, which
   // replaces it) is the box itself, to rounding.
   const FitObjective aligned(convexHull(boxMesh(half, 6)).corners);
-  const std::vector<InitialGuess> own = boxStarts(aligned, 8);
+  const std::vector<InitialGuess> own = boxStarts(aligned, 8, boxFrames(aligned.targets()));
   EXPECT_TRUE(std::any_of(own.begin(), own.end(), [&](const InitialGuess& g) {
     return g.radius == 0.0 && std::abs(g.volume - box) <= 1e-12 * box;
   }));

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <span>
 #include <stdexcept>
 #include <thread>
 
@@ -144,7 +145,8 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
 }
 
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
-                  const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit);
+                  const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit,
+                  std::span<const Eigen::Matrix3d> frames);
 
 /// The starts from fewer points (an extension of the paper): the best fit at m = 1 (the sphere)
 /// for n = 2, at m = 2 (the capsule) for n >= 3, found by the same search as fitBody at m, with
@@ -160,14 +162,17 @@ Search bestSearch(const FitObjective& objective, const FitOptions& options, int 
 /// (fit_capsule_test). Without the capsule start, 3 of 48 robot links came out above the optimal
 /// capsule at n = 3. `fewer_fit`, if set, is that fit's points, already found (--points auto fits
 /// every n in turn); it is what the search here would find, so passing it changes no bit.
+/// `frames` are boxFrames of the targets, for the box starts of that search.
 std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
                                             const FitOptions& options, int n,
-                                            const std::vector<Vec3>* fewer_fit) {
+                                            const std::vector<Vec3>* fewer_fit,
+                                            std::span<const Eigen::Matrix3d> frames) {
   const int m = n == 2 ? 1 : 2;
-  const std::vector<Vec3> fewer = fewer_fit ? *fewer_fit
-                                            : bestSearch(
-                                                  objective, options, m, [](double) {}, nullptr)
-                                                  .best.points;
+  const std::vector<Vec3> fewer = fewer_fit
+                                      ? *fewer_fit
+                                      : bestSearch(
+                                            objective, options, m, [](double) {}, nullptr, frames)
+                                            .best.points;
   std::vector<std::vector<Vec3>> starts{fewer};
   for (int k = m; k < n; ++k) starts.front().push_back(fewer[k % m]);
   if (n == 2) {
@@ -191,15 +196,17 @@ std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
 }
 
 /// The best of the local optimizations at n points from every start the options choose: the
-/// random, greedy, fewer-points and box starts.
+/// random, greedy, fewer-points and box starts; `frames` are boxFrames of the targets (empty
+/// without box starts).
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
-                  const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit) {
+                  const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit,
+                  std::span<const Eigen::Matrix3d> frames) {
   std::vector<InitialGuess> extra;
   if (n >= 2 && options.capsule_start) {
-    extra = fewerPointsStarts(objective, options, n, fewer_fit);
+    extra = fewerPointsStarts(objective, options, n, fewer_fit, frames);
   }
   if (options.box_starts) {
-    for (InitialGuess& guess : boxStarts(objective, n)) extra.push_back(std::move(guess));
+    for (InitialGuess& guess : boxStarts(objective, n, frames)) extra.push_back(std::move(guess));
   }
   return searchPoints(objective, options, n, std::move(extra), report);
 }
@@ -245,7 +252,9 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
     radius = objective.radius(points);
     stats.initial_volume = objective.volume(points, radius);
   } else {
-    const Search search = bestSearch(objective, options, n, report, fewer_fit);
+    const std::vector<Eigen::Matrix3d> frames =
+        options.box_starts ? boxFrames(objective.targets()) : std::vector<Eigen::Matrix3d>{};
+    const Search search = bestSearch(objective, options, n, report, fewer_fit, frames);
     stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);
     stats.initial_volume = search.initial_volume;

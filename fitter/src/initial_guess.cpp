@@ -150,18 +150,24 @@ Eigen::Matrix3d principalAxes(std::span<const Vec3> targets) {
   return solver.eigenvectors().transpose();
 }
 
-std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points) {
-  const std::span<const Vec3> targets = objective.targets();
-  if (points < 1) throw std::invalid_argument("boxStarts: need n >= 1");
+std::vector<Eigen::Matrix3d> boxFrames(std::span<const Vec3> targets) {
   std::vector<Eigen::Matrix3d> frames;
   // CGAL's OBB needs at least 4 points; with fewer the other frames do.
   if (targets.size() >= 4) frames.push_back(obbAxes(targets));
   frames.push_back(principalAxes(targets));
   frames.push_back(Eigen::Matrix3d::Identity());
+  return frames;
+}
+
+std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
+                                    std::span<const Eigen::Matrix3d> frames) {
+  const std::span<const Vec3> targets = objective.targets();
+  if (points < 1) throw std::invalid_argument("boxStarts: need n >= 1");
+  const int skipped = kBoxFrames - static_cast<int>(frames.size());  // no OBB: 1
   std::vector<InitialGuess> guesses;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     InitialGuess guess;
-    guess.restart = kBoxStart - static_cast<int>(f + (targets.size() >= 4 ? 0 : 1));
+    guess.restart = kBoxStart - static_cast<int>(f) - skipped;
     guess.points = boxPoints(targets, frames[f], points);
     const bool repeated = std::any_of(guesses.begin(), guesses.end(), [&](const InitialGuess& g) {
       return std::is_permutation(g.points.begin(), g.points.end(), guess.points.begin());

@@ -81,8 +81,16 @@ Eigen::Matrix3d principalAxes(std::span<const Vec3> targets);
 /// exact copies (so conv P is exactly the box, the rectangle or the segment). Random picks lie on
 /// the body, so they rarely give a box-like conv P: on prisms the SLP from them ended in different
 /// minima on mirror-image links. Starts equal to an earlier one are left out; r and the volume are
-/// those of eq. 34.
-std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points);
+/// those of eq. 34. `frames` are boxFrames(objective.targets()).
+std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
+                                    std::span<const Eigen::Matrix3d> frames);
+
+/// The frames of boxStarts, rows the axes: CGAL's optimal oriented bounding box of `targets` (if
+/// there are at least 4; fixed seed, so deterministic), their principal axes, the identity. They
+/// do not depend on n, so a fit computes them once for its searches at n and at fewer points
+/// (fitter.cpp; at n >= 3 those are three searches): CGAL's OBB search alone takes 0.4 to 0.9 s on
+/// baxter's 2562-corner links (fit_bench's obb rows, at load 4 to 6).
+std::vector<Eigen::Matrix3d> boxFrames(std::span<const Vec3> targets);
 
 /// The best `options.keep` picks (fewer if there are fewer distinct ones), best first.
 std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
