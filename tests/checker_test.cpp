@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <type_traits>
 #include <vector>
 
 #include "ssch/model_json.hpp"
@@ -203,6 +204,10 @@ TEST(Checker, RunsAreDeterministic) {
     ASSERT_EQ(x.min_pair, y.min_pair);
   }
 }
+
+// A Checker holds pointers into its own members, so a copy or a move would read the source's.
+static_assert(!std::is_copy_constructible_v<Checker> && !std::is_copy_assignable_v<Checker> &&
+              !std::is_move_constructible_v<Checker> && !std::is_move_assignable_v<Checker>);
 
 TEST(Checker, ACycleAllocatesNothing) {
 #ifndef SSCH_COUNT_ALLOCATIONS

@@ -88,6 +88,12 @@ class Checker {
   /// and no default), or std::length_error if a swept volume would exceed 2^31 points.
   Checker(const Model& model, const CheckerSettings& settings);
 
+  // Neither copyable nor movable: each pair's slot points into points_, which a copy would leave
+  // pointing at the source, and a moved checker gave other cycles than one left in place (the
+  // cause is not found yet). Keep it in place or behind a std::unique_ptr.
+  Checker(const Checker&) = delete;
+  Checker& operator=(const Checker&) = delete;
+
   /// One control cycle for joint positions q and velocities qd (one value per independent
   /// joint, in Kinematics::jointNames() order). No allocation, no exception.
   CycleResult cycle(std::span<const double> q, std::span<const double> qd, CheckMode mode) noexcept;
