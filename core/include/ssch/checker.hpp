@@ -88,9 +88,9 @@ class Checker {
   /// and no default), or std::length_error if a swept volume would exceed 2^31 points.
   Checker(const Model& model, const CheckerSettings& settings);
 
-  // Neither copyable nor movable: each pair's slot points into points_, which a copy would leave
-  // pointing at the source, and a moved checker gave other cycles than one left in place (the
-  // cause is not found yet). Keep it in place or behind a std::unique_ptr.
+  // Neither copyable nor movable: members point into the object itself (each pair's slot into
+  // points_, intervals_ at kinematics_), and a copy or a move would leave them pointing at the
+  // source. Keep it in place or behind a std::unique_ptr.
   Checker(const Checker&) = delete;
   Checker& operator=(const Checker&) = delete;
 
