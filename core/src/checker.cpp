@@ -1,5 +1,7 @@
 #include "ssch/checker.hpp"
 
+#include "gjk_step.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -246,9 +248,10 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
   swept_ = true;
 }
 
-// Inlined into runRealtime's two loops: it runs a few hundred times per cycle, and a call of its
-// own cost about a fifth of its instructions (callgrind). Everything it needs of the pair is in
-// one PairSlot, since the calls into gjk.cpp make the compiler reload every member it uses.
+// Inlined into runRealtime's two loops, with the GJK step's common path (gjk_step.hpp): it runs a
+// few hundred times per cycle, and a call of its own cost about a fifth of its instructions
+// (callgrind). Everything it needs of the pair is in one PairSlot, since the calls that remain
+// (the support scans, gjk.cpp's rare cases) make the compiler reload every member it uses.
 [[gnu::always_inline]] inline bool Checker::stepPair(int p, std::uint64_t& remaining,
                                                      CycleResult& result) {
   const PairSlot& slot = slots_[p];
@@ -262,10 +265,10 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
   const SschView b = {std::span<const Vec3>(slot.points_b, vb.count), vb.radius};
   const std::uint64_t before = begun ? state.flops : 0;
   if (!begun) {
-    gjkBegin(state, a, b, va.norm_bound, vb.norm_bound);
+    detail::gjkBeginStep(state, a, b, va.norm_bound, vb.norm_bound);
     begun_[p] = cycle_number_;
   } else {
-    gjkIterate(state, a, b, settings_.gjk);
+    detail::gjkIterateStep(state, a, b, settings_.gjk);
     ++result.gjk_iterations;
   }
   const std::uint64_t spent = state.flops - before;
@@ -281,9 +284,9 @@ void Checker::runPlain(CycleResult& result) {
     const SschView a = sweptVolume(pairs_[p].volume_a);
     const SschView b = sweptVolume(pairs_[p].volume_b);
     GjkState& state = states_[p];
-    gjkBegin(state, a, b, volumes_[pairs_[p].volume_a].norm_bound,
-             volumes_[pairs_[p].volume_b].norm_bound);
-    while (!gjkIterate(state, a, b, settings_.gjk)) ++result.gjk_iterations;
+    detail::gjkBeginStep(state, a, b, volumes_[pairs_[p].volume_a].norm_bound,
+                         volumes_[pairs_[p].volume_b].norm_bound);
+    while (!detail::gjkIterateStep(state, a, b, settings_.gjk)) ++result.gjk_iterations;
     begun_[p] = cycle_number_;
     result.distance_flops += state.flops;
     bounds_[p] = gjkLowerBound(state, a.radius + b.radius);

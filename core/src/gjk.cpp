@@ -11,7 +11,11 @@
 // A degenerate tetrahedron that visits all faces and all their edges costs 196 + 4 x (128 + 3 x
 // 30) = 1068. The worst case of one iteration (gjkWorstCaseIterationFlops) is a stall: two support
 // scans, 12 (na + nb) + 24 + 9, and nine tried vertices of 12 + 1068 each, 12 (na + nb) + 9753.
+// The common path of gjkBegin and gjkIterate is inline in gjk_step.hpp (with the costs it
+// counts), so the real-time checker compiles it into its step loop.
 #include "ssch/gjk.hpp"
+
+#include "gjk_step.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,80 +23,33 @@
 #include "ssch/rounding.hpp"
 
 namespace ssch {
+namespace detail {
 namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-constexpr std::uint64_t kFlopsPerSupportPoint = 6;
 // A stall (see gjkIterate) is retried with second-best support points only while the bounds are
 // further apart than this many rounding allowances (about 3.5e-10 of the coordinates' size):
 // closer bounds are ordinary convergence, and the retry would cost a third support scan.
 constexpr double kStallRetryGap = 1e3;
 constexpr std::uint64_t kFlopsPerAllowancePoint = 6;
-constexpr std::uint64_t kFlopsVertex = 3;
-constexpr std::uint64_t kFlopsBound = 12;
-constexpr std::uint64_t kFlopsSegment = 30;
 constexpr std::uint64_t kFlopsTriangle = 128;
 constexpr std::uint64_t kFlopsTetrahedron = 196;
 // A degenerate tetrahedron visits all four faces, each of which visits all three edges.
 constexpr std::uint64_t kFlopsWorstClosest =
-    kFlopsTetrahedron + 4 * (kFlopsTriangle + 3 * kFlopsSegment);
+    kFlopsTetrahedron + 4 * (kFlopsTriangle + 3 * kGjkFlopsSegment);
 
 // A simplex is called degenerate when its volume (area) is below this fraction of the product of
 // its edge lengths: the sine of its smallest angle is then at rounding level and barycentric
 // coordinates computed from it are meaningless, so its faces (edges) are searched instead.
 constexpr double kDegenerateRatio = 64.0 * kEpsilon;
 
-// Closest point of a sub-simplex to the origin: the vertices (indices into the simplex) whose
-// convex hull holds it in its relative interior, and their barycentric weights.
-struct Closest {
-  int count = 0;
-  std::array<int, 4> vertex{};
-  std::array<double, 4> weight{};
-  Vec3 point = Vec3::Zero();
-  double distance2 = std::numeric_limits<double>::infinity();
-};
-
-Closest closestVertex(const Vec3* w, int i) {
-  Closest c;
-  c.count = 1;
-  c.vertex[0] = i;
-  c.weight[0] = 1.0;
-  c.point = w[i];
-  c.distance2 = w[i].squaredNorm();
-  return c;
-}
-
-void keepCloser(Closest& best, const Closest& candidate) {
+void keepCloser(GjkClosest& best, const GjkClosest& candidate) {
   if (candidate.distance2 < best.distance2) best = candidate;
 }
 
-// Closest points are formed from the vertex nearest to the origin (segments) or as the projection
-// itself (triangles): rounding then scales with the small distances near the origin, not with the
-// size of the simplex, which keeps the direction of v accurate when a long, thin simplex passes
-// close to the origin (the next support point, and so GJK's progress, depend on that direction).
-[[gnu::always_inline]] inline Closest closestSegment(const Vec3* w, int i0, int i1,
-                                                     std::uint64_t& flops) {
-  flops += kFlopsSegment;
-  // Parametrise from the endpoint nearer to the origin (see above).
-  const bool swap = w[i1].squaredNorm() < w[i0].squaredNorm();
-  const int near = swap ? i1 : i0;
-  const int far = swap ? i0 : i1;
-  const Vec3 d = w[far] - w[near];
-  const double dd = d.squaredNorm();
-  if (dd == 0.0) return closestVertex(w, near);
-  const double t = -w[near].dot(d) / dd;
-  if (t <= 0.0) return closestVertex(w, near);
-  if (t >= 1.0) return closestVertex(w, far);
-  Closest c;
-  c.count = 2;
-  c.vertex = {near, far, 0, 0};
-  c.weight = {1.0 - t, t, 0.0, 0.0};
-  c.point = w[near] + t * d;
-  c.distance2 = c.point.squaredNorm();
-  return c;
-}
+}  // namespace
 
-Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& flops) {
+GjkClosest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& flops) {
   flops += kFlopsTriangle;
   // Edges are taken from the vertex opposite the longest edge (the largest angle): the rounding
   // of the normal is eps |e1| |e2|, smallest for that vertex, so thin triangles stay accurate.
@@ -123,7 +80,7 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
     }
     if (lambda[0] > 0.0 && lambda[1] > 0.0 && lambda[2] > 0.0) {
       const double sum = lambda[0] + lambda[1] + lambda[2];
-      Closest c;
+      GjkClosest c;
       c.count = 3;
       c.vertex = {v[0], v[1], v[2], 0};
       c.weight = {lambda[0] / sum, lambda[1] / sum, lambda[2] / sum, 0.0};
@@ -136,7 +93,7 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
     }
   }
   // Outside (or degenerate): the closest point lies on an edge whose opposite weight is <= 0.
-  Closest best;
+  GjkClosest best;
   for (int k = 0; k < 3; ++k) {
     if (lambda[k] <= 0.0)
       keepCloser(best, closestSegment(w, v[(k + 1) % 3], v[(k + 2) % 3], flops));
@@ -144,7 +101,7 @@ Closest closestTriangle(const Vec3* w, int i0, int i1, int i2, std::uint64_t& fl
   return best;
 }
 
-Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
+GjkClosest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
   flops += kFlopsTetrahedron;
   // Edges are taken from the vertex whose three edges have the smallest product of lengths: the
   // determinant's rounding is eps times that product, so a thin spike (three long, nearly
@@ -178,7 +135,7 @@ Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
     lambda[other[2]] = e1.dot(e2.cross(o)) / det;
     lambda[base] = 1.0 - lambda[other[0]] - lambda[other[1]] - lambda[other[2]];
     if (lambda[0] >= 0.0 && lambda[1] >= 0.0 && lambda[2] >= 0.0 && lambda[3] >= 0.0) {
-      Closest c;  // the origin is inside: the hulls overlap
+      GjkClosest c;  // the origin is inside: the hulls overlap
       c.count = 4;
       c.vertex = {0, 1, 2, 3};
       c.weight = {lambda[0], lambda[1], lambda[2], lambda[3]};
@@ -189,7 +146,7 @@ Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
   }
   // Faces opposite the vertices with negative weight: face k omits vertex k.
   constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  Closest best;
+  GjkClosest best;
   for (int k = 0; k < 4; ++k) {
     if (lambda[k] < 0.0) {
       keepCloser(best, closestTriangle(w, kFace[k][0], kFace[k][1], kFace[k][2], flops));
@@ -198,47 +155,12 @@ Closest closestTetrahedron(const Vec3* w, std::uint64_t& flops) {
   return best;
 }
 
-// Inlined into gjkBegin and tryVertex, with the segment case (most simplices gjkBegin starts from
-// have one or two vertices): a call and a Closest returned through memory per step cost more than
-// the segment's own arithmetic (callgrind).
-[[gnu::always_inline]] inline Closest closestOfSimplex(const Vec3* w, int size,
-                                                       std::uint64_t& flops) {
-  switch (size) {
-    case 1:
-      return closestVertex(w, 0);
-    case 2:
-      return closestSegment(w, 0, 1, flops);
-    case 3:
-      return closestTriangle(w, 0, 1, 2, flops);
-    default:
-      return closestTetrahedron(w, flops);
-  }
-}
+namespace {
 
 double maxNorm(std::span<const Vec3> points) {
   double max2 = 0.0;
   for (const Vec3& p : points) max2 = std::max(max2, p.squaredNorm());
   return std::sqrt(max2);
-}
-
-// Replaces the state's simplex by the closest sub-simplex of `w` and updates v and the upper bound.
-void adoptClosest(GjkState& s, const std::uint32_t* ia, const std::uint32_t* ib, const Closest& c) {
-  for (int k = 0; k < c.count; ++k) {
-    s.index_a[k] = ia[c.vertex[k]];
-    s.index_b[k] = ib[c.vertex[k]];
-    s.weight[k] = c.weight[k];
-  }
-  s.simplex_size = c.count;
-  s.closest = c.point;
-  s.hull_upper = std::sqrt(c.distance2) + s.allowance;
-}
-
-bool warmStartFits(const GjkState& s, const SschView& a, const SschView& b) {
-  if (s.simplex_size < 1 || s.simplex_size > GjkState::kMaxSimplex) return false;
-  for (int k = 0; k < s.simplex_size; ++k) {
-    if (s.index_a[k] >= a.points.size() || s.index_b[k] >= b.points.size()) return false;
-  }
-  return true;
 }
 
 // Index of the largest p . direction among all points but `exclude` (`exclude` itself when it is
@@ -273,8 +195,8 @@ bool tryVertex(GjkState& s, const SschView& a, const SschView& b, std::uint32_t 
   ia[size - 1] = va;
   ib[size - 1] = vb;
   w[size - 1] = a.points[va] - b.points[vb];
-  s.flops += kFlopsVertex * size;
-  const Closest c = closestOfSimplex(w, size, s.flops);
+  s.flops += kGjkFlopsVertex * size;
+  const GjkClosest c = closestOfSimplex(w, size, s.flops);
   if (!(c.distance2 < s.closest.squaredNorm())) return false;
   adoptClosest(s, ia.data(), ib.data(), c);
   if (c.distance2 == 0.0) {
@@ -286,61 +208,10 @@ bool tryVertex(GjkState& s, const SschView& a, const SschView& b, std::uint32_t 
 
 }  // namespace
 
-void gjkBegin(GjkState& s, const SschView& a, const SschView& b, double norm_bound_a,
-              double norm_bound_b) {
-  s.flops = 0;
-  if (norm_bound_a < 0.0) {
-    norm_bound_a = maxNorm(a.points);
-    s.flops += kFlopsPerAllowancePoint * a.points.size();
-  }
-  if (norm_bound_b < 0.0) {
-    norm_bound_b = maxNorm(b.points);
-    s.flops += kFlopsPerAllowancePoint * b.points.size();
-  }
-  // Rounding allowance (rounding.hpp, derived there): subtracted from the support-plane bound (and
-  // added to the upper bound), it makes both hold for the exact geometry of the double inputs.
-  s.allowance = rounding::gjkAllowance(norm_bound_a, norm_bound_b);
-  s.iterations = 0;
-  s.converged = false;
-  s.hull_lower = 0.0;
-  if (!warmStartFits(s, a, b)) {
-    s.simplex_size = 1;
-    s.index_a[0] = 0;
-    s.index_b[0] = 0;
-  }
-  Vec3 w[GjkState::kMaxSimplex];
-  const std::array<std::uint32_t, GjkState::kMaxSimplex> ia = s.index_a;  // as in tryVertex
-  const std::array<std::uint32_t, GjkState::kMaxSimplex> ib = s.index_b;
-  const int size = s.simplex_size;
-  for (int k = 0; k < size; ++k) w[k] = a.points[ia[k]] - b.points[ib[k]];
-  s.flops += kFlopsVertex * size;
-  adoptClosest(s, ia.data(), ib.data(), closestOfSimplex(w, size, s.flops));
-  if (s.closest.squaredNorm() == 0.0) s.converged = true;  // the hulls overlap
-}
-
-bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSettings& settings) {
-  if (s.converged) return true;
-  if (s.iterations >= settings.max_iterations) {
-    s.converged = true;  // the cap: the bounds held so far stay valid
-    return true;
-  }
-  ++s.iterations;
+// gjkIterate after a support-plane bound that did not converge (gjkIterateStep): v = s.closest.
+bool gjkDescend(GjkState& s, const SschView& a, const SschView& b, std::uint32_t new_a,
+                std::uint32_t new_b) {
   const Vec3 v = s.closest;
-  const std::uint32_t new_a = static_cast<std::uint32_t>(supportIndex(a.points, -v));
-  const std::uint32_t new_b = static_cast<std::uint32_t>(supportIndex(b.points, v));
-  s.flops +=
-      kFlopsPerSupportPoint * (a.points.size() + b.points.size()) + kFlopsVertex + kFlopsBound;
-  const Vec3 w_new = a.points[new_a] - b.points[new_b];
-  const double v_norm = v.norm();
-
-  // Support-plane bound: every x in conv(A - B) has x . v >= w . v (eq. 14).
-  const double bound = w_new.dot(v) / v_norm - s.allowance;
-  s.hull_lower = std::max({s.hull_lower, bound, 0.0});
-  if (s.hull_upper - s.hull_lower <=
-      settings.relative_tolerance * s.hull_upper + 4.0 * s.allowance) {
-    s.converged = true;
-    return true;
-  }
   if (tryVertex(s, a, b, new_a, new_b)) return s.converged;
   // A stall with bounds this close is ordinary convergence at rounding level.
   if (s.hull_upper - s.hull_lower <= kStallRetryGap * s.allowance) {
@@ -354,8 +225,8 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
   // progress: try the second-best support point of each set once, better one first.
   const std::uint32_t alt_a = static_cast<std::uint32_t>(secondSupportIndex(a.points, -v, new_a));
   const std::uint32_t alt_b = static_cast<std::uint32_t>(secondSupportIndex(b.points, v, new_b));
-  s.flops +=
-      kFlopsPerSupportPoint * (a.points.size() + b.points.size()) + 2 * kFlopsVertex + kFlopsBound;
+  s.flops += kGjkFlopsPerSupportPoint * (a.points.size() + b.points.size()) + 2 * kGjkFlopsVertex +
+             kGjkFlopsBound;
   const double via_a = (a.points[alt_a] - b.points[new_b]).dot(v);
   const double via_b = (a.points[new_a] - b.points[alt_b]).dot(v);
   const bool a_first = via_a <= via_b;
@@ -375,22 +246,45 @@ bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSett
   return true;
 }
 
+}  // namespace detail
+
+void gjkBegin(GjkState& s, const SschView& a, const SschView& b, double norm_bound_a,
+              double norm_bound_b) {
+  std::uint64_t norm_flops = 0;
+  if (norm_bound_a < 0.0) {
+    norm_bound_a = detail::maxNorm(a.points);
+    norm_flops += detail::kFlopsPerAllowancePoint * a.points.size();
+  }
+  if (norm_bound_b < 0.0) {
+    norm_bound_b = detail::maxNorm(b.points);
+    norm_flops += detail::kFlopsPerAllowancePoint * b.points.size();
+  }
+  detail::gjkBeginStep(s, a, b, norm_bound_a, norm_bound_b);
+  s.flops += norm_flops;
+}
+
+bool gjkIterate(GjkState& s, const SschView& a, const SschView& b, const GjkSettings& settings) {
+  return detail::gjkIterateStep(s, a, b, settings);
+}
+
 std::uint64_t gjkWorstCaseBeginFlops(std::size_t na, std::size_t nb) {
-  return kFlopsPerAllowancePoint * (na + nb) + GjkState::kMaxSimplex * kFlopsVertex +
-         kFlopsWorstClosest;
+  return detail::kFlopsPerAllowancePoint * (na + nb) +
+         GjkState::kMaxSimplex * detail::kGjkFlopsVertex + detail::kFlopsWorstClosest;
 }
 
 std::uint64_t gjkWorstCaseIterationFlops(std::size_t na, std::size_t nb) {
   // Two support scans (the second-best one on a stall) and nine tried vertices: the support
   // point, two second-best pairings, and both cross pairings with each of three simplex vertices.
-  return 2 * (kFlopsPerSupportPoint * (na + nb) + kFlopsBound) + 3 * kFlopsVertex +
-         9 * (kFlopsVertex * GjkState::kMaxSimplex + kFlopsWorstClosest);
+  using detail::kGjkFlopsVertex;
+  return 2 * (detail::kGjkFlopsPerSupportPoint * (na + nb) + detail::kGjkFlopsBound) +
+         3 * kGjkFlopsVertex +
+         9 * (kGjkFlopsVertex * GjkState::kMaxSimplex + detail::kFlopsWorstClosest);
 }
 
 GjkResult gjkResult(const GjkState& s, const SschView& a, const SschView& b) {
   GjkResult r;
   const double radii = a.radius + b.radius;
-  const double upper = s.hull_upper - radii + 2.0 * kEpsilon * (radii + s.hull_upper);
+  const double upper = s.hull_upper - radii + 2.0 * detail::kEpsilon * (radii + s.hull_upper);
   r.lower = gjkLowerBound(s, radii);
   r.upper = std::max(upper, 0.0);
   r.iterations = s.iterations;
