@@ -263,14 +263,18 @@ void Checker::sweepAll(std::span<const double> q, std::span<const double> qd, bo
   const SweptVolume& vb = volumes_[slot.volume_b];
   const SschView a = {std::span<const Vec3>(slot.points_a, va.count), va.radius};
   const SschView b = {std::span<const Vec3>(slot.points_b, vb.count), vb.radius};
-  const std::uint64_t before = begun ? state.flops : 0;
   if (!begun) {
     detail::gjkBeginStep(state, a, b, va.norm_bound, vb.norm_bound);
     begun_[p] = cycle_number_;
-  } else {
-    detail::gjkIterateStep(state, a, b, settings_.gjk);
-    ++result.gjk_iterations;
+    remaining -= state.flops;
+    result.distance_flops += state.flops;
+    // gjkBegin starts the hull's lower bound at 0, whose eq. 15-16 bound is 0, and D >= 0 (every
+    // D is clamped at 0): max(D, 0) is D, so D is left as it is.
+    return true;
   }
+  const std::uint64_t before = state.flops;
+  detail::gjkIterateStep(state, a, b, settings_.gjk);
+  ++result.gjk_iterations;
   const std::uint64_t spent = state.flops - before;
   remaining -= spent;
   result.distance_flops += spent;
@@ -327,16 +331,18 @@ void Checker::runRealtime(CycleResult& result) {
   }
   // 3d: one step per pair, round robin, while the budget lasts and some pair can improve.
   std::size_t idle = 0;
+  std::size_t next = round_robin_;  // a local (the member would be stored every step)
   while (idle < count) {
-    const std::size_t p = round_robin_;
-    round_robin_ = p + 1 == count ? 0 : p + 1;
+    const std::size_t p = next;
+    next = p + 1 == count ? 0 : p + 1;
     if (converged(p)) {
       ++idle;
       continue;
     }
-    if (!stepPair(static_cast<int>(p), remaining, result)) return;
+    if (!stepPair(static_cast<int>(p), remaining, result)) break;
     idle = 0;
   }
+  round_robin_ = next;
 }
 
 CycleResult Checker::cycle(std::span<const double> q, std::span<const double> qd,

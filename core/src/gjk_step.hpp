@@ -133,7 +133,18 @@ inline bool warmStartFits(const GjkState& s, const SschView& a, const SschView& 
   const int size = s.simplex_size;
   for (int k = 0; k < size; ++k) w[k] = a.points[ia[k]] - b.points[ib[k]];
   s.flops += kGjkFlopsVertex * size;
-  adoptClosest(s, ia.data(), ib.data(), closestOfSimplex(w, size, s.flops));
+  // One adoption per size: a vertex's or a segment's closest point then stays in registers, where
+  // one shared adoption would take every case's through memory.
+  switch (size) {
+    case 1:
+      adoptClosest(s, ia.data(), ib.data(), closestVertex(w, 0));
+      break;
+    case 2:
+      adoptClosest(s, ia.data(), ib.data(), closestSegment(w, 0, 1, s.flops));
+      break;
+    default:
+      adoptClosest(s, ia.data(), ib.data(), closestOfSimplex(w, size, s.flops));
+  }
   if (s.closest.squaredNorm() == 0.0) s.converged = true;  // the hulls overlap
 }
 
