@@ -27,26 +27,43 @@ std::size_t singleScan(const std::vector<Vec3>& points, const Vec3& d) {
   return best;
 }
 
+// The support scans (supportIndex, and supportIndices' two scans of A - B in one call) in both
+// implementations, n = 1 .. 70 (fewer points than lanes take a scalar path).
 TEST(Lanes, SupportIndexImplementationsEqualASingleScan) {
   test::Random random(29);
   int avx2_checked = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const bool coarse = trial % 2 == 0;  // coarse coordinates make exact ties frequent
-    const int n = random.integer(1, 70);
-    std::vector<Vec3> points;
-    for (int i = 0; i < n; ++i) {
-      points.push_back(
-          coarse ? Vec3(random.integer(-2, 2), random.integer(-2, 2), random.integer(-2, 2))
-                 : random.inBox(1e3 * random.unit()));
-    }
+    const auto randomPoints = [&] {
+      const int n = random.integer(1, 70);
+      std::vector<Vec3> points;
+      for (int i = 0; i < n; ++i) {
+        points.push_back(
+            coarse ? Vec3(random.integer(-2, 2), random.integer(-2, 2), random.integer(-2, 2))
+                   : random.inBox(1e3 * random.unit()));
+      }
+      return points;
+    };
+    const std::vector<Vec3> points = randomPoints();
+    const std::vector<Vec3> other = randomPoints();
     const Vec3 d = coarse
                        ? Vec3(random.integer(-1, 1), random.integer(-1, 1), random.integer(-1, 1))
                        : random.onSphere();
     const std::size_t expected = singleScan(points, d);
+    const std::size_t expected_a = singleScan(other, -d);  // supportIndices(other, points, d)
     ASSERT_EQ(detail::supportIndexBaseline(points, d), expected) << "trial " << trial;
     ASSERT_EQ(supportIndex(points, d), expected) << "trial " << trial;
+    const detail::SupportPair baseline = detail::supportPairBaseline(other, points, d);
+    ASSERT_EQ(baseline.a, expected_a) << "trial " << trial;
+    ASSERT_EQ(baseline.b, expected) << "trial " << trial;
+    const detail::SupportPair chosen = supportIndices(other, points, d);
+    ASSERT_EQ(chosen.a, expected_a) << "trial " << trial;
+    ASSERT_EQ(chosen.b, expected) << "trial " << trial;
     if (detail::hasAvx2()) {
       ASSERT_EQ(detail::supportIndexAvx2(points, d), expected) << "trial " << trial;
+      const detail::SupportPair avx2 = detail::supportPairAvx2(other, points, d);
+      ASSERT_EQ(avx2.a, expected_a) << "trial " << trial;
+      ASSERT_EQ(avx2.b, expected) << "trial " << trial;
       ++avx2_checked;
     }
   }

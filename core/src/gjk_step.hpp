@@ -158,8 +158,9 @@ inline bool warmStartFits(const GjkState& s, const SschView& a, const SschView& 
   }
   ++s.iterations;
   const Vec3 v = s.closest;
-  const std::uint32_t new_a = static_cast<std::uint32_t>(supportIndex(a.points, -v));
-  const std::uint32_t new_b = static_cast<std::uint32_t>(supportIndex(b.points, v));
+  const SupportPair support = supportIndices(a.points, b.points, v);  // of -v in A, v in B
+  const std::uint32_t new_a = static_cast<std::uint32_t>(support.a);
+  const std::uint32_t new_b = static_cast<std::uint32_t>(support.b);
   s.flops += kGjkFlopsPerSupportPoint * (a.points.size() + b.points.size()) + kGjkFlopsVertex +
              kGjkFlopsBound;
   const Vec3 w_new = a.points[new_a] - b.points[new_b];

@@ -39,6 +39,20 @@ namespace {
 template <typename V, int W>
 [[gnu::always_inline]] inline std::size_t scanSupport(const double* xyz, std::size_t n, double dx,
                                                       double dy, double dz) {
+  if (n < W) {
+    // Fewer points than lanes (the two-point volumes of the checker): the single scan itself, the
+    // same expression per point, without the lanes' setup, partial group and merge.
+    std::size_t best = 0;
+    double best_dot = -std::numeric_limits<double>::infinity();
+    for (std::size_t l = 0; l < n; ++l) {
+      const double dot = xyz[3 * l] * dx + xyz[3 * l + 1] * dy + xyz[3 * l + 2] * dz;
+      if (dot > best_dot) {
+        best_dot = dot;
+        best = l;
+      }
+    }
+    return best;
+  }
   V best;
   V best_index;  // indices as doubles (exact below 2^53): one select for value and index
   V index;
@@ -101,6 +115,13 @@ std::size_t supportIndexBaseline(std::span<const Vec3> points, const Vec3& direc
                                      direction.y(), direction.z());
 }
 
+SupportPair supportPairBaseline(std::span<const Vec3> points_a, std::span<const Vec3> points_b,
+                                const Vec3& direction) {
+  const double x = direction.x(), y = direction.y(), z = direction.z();
+  return {scanSupport<lanes::Pair, 2>(points_a.data()->data(), points_a.size(), -x, -y, -z),
+          scanSupport<lanes::Pair, 2>(points_b.data()->data(), points_b.size(), x, y, z)};
+}
+
 #if defined(__x86_64__)
 // The same scan in four lanes, compiled for AVX2 (without FMA, so it rounds exactly as the
 // baseline does); chosen at run time on CPUs that have it.
@@ -111,9 +132,22 @@ __attribute__((target("avx2"))) std::size_t supportIndexAvx2(std::span<const Vec
   return scanSupport<Quad, 4>(points.data()->data(), points.size(), direction.x(), direction.y(),
                               direction.z());
 }
+
+__attribute__((target("avx2"))) SupportPair supportPairAvx2(std::span<const Vec3> points_a,
+                                                            std::span<const Vec3> points_b,
+                                                            const Vec3& direction) {
+  const double x = direction.x(), y = direction.y(), z = direction.z();
+  return {scanSupport<Quad, 4>(points_a.data()->data(), points_a.size(), -x, -y, -z),
+          scanSupport<Quad, 4>(points_b.data()->data(), points_b.size(), x, y, z)};
+}
 #else
 std::size_t supportIndexAvx2(std::span<const Vec3> points, const Vec3& direction) {
   return supportIndexBaseline(points, direction);
+}
+
+SupportPair supportPairAvx2(std::span<const Vec3> points_a, std::span<const Vec3> points_b,
+                            const Vec3& direction) {
+  return supportPairBaseline(points_a, points_b, direction);
 }
 #endif
 

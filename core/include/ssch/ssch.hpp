@@ -60,6 +60,17 @@ namespace detail {
 std::size_t supportIndexBaseline(std::span<const Vec3> points, const Vec3& direction);
 std::size_t supportIndexAvx2(std::span<const Vec3> points, const Vec3& direction);
 
+/// The two scans of one GJK iteration (supportIndices, below) in one call: `a` is
+/// supportIndex(points_a, -direction), `b` is supportIndex(points_b, direction).
+struct SupportPair {
+  std::size_t a;
+  std::size_t b;
+};
+SupportPair supportPairBaseline(std::span<const Vec3> points_a, std::span<const Vec3> points_b,
+                                const Vec3& direction);
+SupportPair supportPairAvx2(std::span<const Vec3> points_a, std::span<const Vec3> points_b,
+                            const Vec3& direction);
+
 /// Whether the CPU has AVX2. A load and a test: libgcc's constructor fills in the CPU model
 /// before any other static initializer runs, so no initialization or guard is needed here.
 inline bool hasAvx2() {
@@ -77,6 +88,16 @@ inline bool hasAvx2() {
 inline std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direction) {
   return detail::hasAvx2() ? detail::supportIndexAvx2(points, direction)
                            : detail::supportIndexBaseline(points, direction);
+}
+
+/// supportIndex(points_a, -direction) and supportIndex(points_b, direction), the two scans of a GJK
+/// iteration on A - B (eq. 14), in one call: GJK_r runs them hundreds of times per real-time
+/// cycle, and two calls, each with its own direction in memory, cost about a fifth of a short
+/// scan (callgrind).
+inline detail::SupportPair supportIndices(std::span<const Vec3> points_a,
+                                          std::span<const Vec3> points_b, const Vec3& direction) {
+  return detail::hasAvx2() ? detail::supportPairAvx2(points_a, points_b, direction)
+                           : detail::supportPairBaseline(points_a, points_b, direction);
 }
 
 /// Support point of the SSCH in `direction` (need not be unit; zero gives the point itself).
