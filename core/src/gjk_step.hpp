@@ -134,18 +134,27 @@ inline bool warmStartFits(const GjkState& s, const SschView& a, const SschView& 
   for (int k = 0; k < size; ++k) w[k] = a.points[ia[k]] - b.points[ib[k]];
   s.flops += kGjkFlopsVertex * size;
   // One adoption per size: a vertex's or a segment's closest point then stays in registers, where
-  // one shared adoption would take every case's through memory.
+  // one shared adoption would take every case's through memory. Their distance2 is v's squared
+  // norm, the same expression on the same point, so it tells the overlap.
+  bool overlap = false;  // the hulls overlap: v = 0
   switch (size) {
-    case 1:
-      adoptClosest(s, ia.data(), ib.data(), closestVertex(w, 0));
+    case 1: {
+      const GjkClosest c = closestVertex(w, 0);
+      adoptClosest(s, ia.data(), ib.data(), c);
+      overlap = c.distance2 == 0.0;
       break;
-    case 2:
-      adoptClosest(s, ia.data(), ib.data(), closestSegment(w, 0, 1, s.flops));
+    }
+    case 2: {
+      const GjkClosest c = closestSegment(w, 0, 1, s.flops);
+      adoptClosest(s, ia.data(), ib.data(), c);
+      overlap = c.distance2 == 0.0;
       break;
+    }
     default:
       adoptClosest(s, ia.data(), ib.data(), closestOfSimplex(w, size, s.flops));
+      overlap = s.closest.squaredNorm() == 0.0;
   }
-  if (s.closest.squaredNorm() == 0.0) s.converged = true;  // the hulls overlap
+  if (overlap) s.converged = true;
 }
 
 /// gjkIterate (gjk.hpp).
