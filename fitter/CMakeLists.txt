@@ -23,6 +23,7 @@ add_library(ssch_fit
   src/slp_optimizer.cpp
   src/nlopt_optimizer.cpp
   src/validation.cpp
+  src/canonical_frame.cpp
   src/fitter.cpp
   src/mesh_split.cpp
   src/primitive_mesh.cpp

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <random>
 
@@ -27,6 +28,13 @@ class Random {
       const double n = v.norm();
       if (n > 1e-3 && n <= 1.0) return v / n;
     }
+  }
+  /// A rotation from a normalized random quaternion (not exactly uniform on SO(3); enough for
+  /// "some orientation").
+  Eigen::Matrix3d rotation() {
+    return Eigen::Quaterniond(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1))
+        .normalized()
+        .toRotationMatrix();
   }
 
  private:

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ssch/fit/canonical_frame.hpp"
 #include "ssch/fit/fit_objective.hpp"
 #include "ssch/fit/initial_guess.hpp"
 #include "ssch/fit/validation.hpp"
@@ -176,10 +177,10 @@ std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
   std::vector<std::vector<Vec3>> starts{fewer};
   for (int k = m; k < n; ++k) starts.front().push_back(fewer[k % m]);
   if (n == 2) {
-    const Eigen::Matrix3d axes = principalAxes(objective.targets());
+    // The targets are in their canonical frame: its axes are the principal axes, longest first.
     const double half = 1e-3 * objective.scale();
-    for (int k = 2; k >= 0; --k) {  // the longest axis first
-      const Vec3 offset = half * axes.row(k).transpose();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 offset = half * Vec3::Unit(k);
       starts.push_back({fewer[0] - offset, fewer[0] + offset});
     }
   }
@@ -215,15 +216,36 @@ std::string startName(int restart, int n) {
   if (restart == kGreedyStart) return "greedy";
   if (restart == kCapsuleStart) return n == 2 ? "sphere" : "capsule";
   if (restart <= kBoxStart) {
-    static const char* const frames[kBoxFrames] = {"box obb", "box pca", "box axes"};
+    static const char* const frames[kBoxFrames] = {"box obb", "box pca"};
     return frames[kBoxStart - restart];
   }
   return "random " + std::to_string(restart);
 }
 
-/// fitBody at the fixed n = options.points; `fewer_fit` as in fewerPointsStarts.
-FittedBody fitFixed(const BodyPoints& body, const std::string& source, const FitOptions& options,
-                    const FitProgress& progress, const std::vector<Vec3>* fewer_fit = nullptr) {
+/// The hull vertices in their canonical frame (canonical_frame.hpp), in canonical order: the
+/// targets the search works on, so that its result does not depend on the body's orientation.
+struct CanonicalTargets {
+  CanonicalFrame frame;
+  std::vector<Vec3> targets;
+};
+
+CanonicalTargets canonicalTargets(const BodyPoints& body) {
+  CanonicalTargets result;
+  result.frame = canonicalFrame(body.hull);
+  result.targets = canonicalPoints(result.frame, body.hull);
+  return result;
+}
+
+/// fitBody at the fixed n = options.points on the targets `canonical` of `body`; `fewer_fit` as in
+/// fewerPointsStarts, in the canonical frame. The search runs in the canonical frame; its points
+/// are mapped back (rounding moves them by about 1e-16 x the body's size), and the exact
+/// validation runs on them and on the original vertices, as the model stores them. If set,
+/// `canonical_fit` receives the search's points in the canonical frame (--points auto passes
+/// them on as the next n's `fewer_fit`, unchanged by the round trip).
+FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
+                    const std::string& source, const FitOptions& options,
+                    const FitProgress& progress, const std::vector<Vec3>* fewer_fit = nullptr,
+                    std::vector<Vec3>* canonical_fit = nullptr) {
   if (options.points < 1 || options.points > kMaxPoints) {
     throw std::invalid_argument("fitBody: points must be in 1.." + std::to_string(kMaxPoints));
   }
@@ -243,15 +265,22 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
   stats.optimizer = optimizerName(options.optimizer);
   stats.volume_mode = options.volume == VolumeMode::kExact ? "exact" : "support-grid";
 
-  const FitObjective objective(body.hull, options.volume);
   std::vector<Vec3> points;
   double radius = 0.0;
   const int n = options.points;
-  if (body.hull.size() <= static_cast<std::size_t>(n)) {
-    points = body.hull;
+  if (canonical.targets.size() <= static_cast<std::size_t>(n)) {  // the hull itself: no search
+    // (Hull vertices closer than the snap can merge: then the snapped ones, mapped back.)
+    if (body.hull.size() <= static_cast<std::size_t>(n)) {
+      points = body.hull;
+    } else {
+      for (const Vec3& q : canonical.targets) points.push_back(canonical.frame.fromFrame(q));
+    }
+    const FitObjective objective(body.hull, options.volume);
     radius = objective.radius(points);
     stats.initial_volume = objective.volume(points, radius);
+    if (canonical_fit) *canonical_fit = canonical.targets;
   } else {
+    const FitObjective objective(canonical.targets, options.volume);
     const std::vector<Eigen::Matrix3d> frames =
         options.box_starts ? boxFrames(objective.targets()) : std::vector<Eigen::Matrix3d>{};
     const Search search = bestSearch(objective, options, n, report, fewer_fit, frames);
@@ -261,8 +290,9 @@ FittedBody fitFixed(const BodyPoints& body, const std::string& source, const Fit
     stats.best_start = startName(search.start.restart, n);
     stats.slp_iterations = search.best.iterations;
     stats.slp_converged = search.best.converged;
-    points = search.best.points;
-    radius = search.best.radius;
+    if (canonical_fit) *canonical_fit = search.best.points;
+    for (const Vec3& q : search.best.points) points.push_back(canonical.frame.fromFrame(q));
+    radius = search.best.radius;  // validated (and raised if the mapping moved a point) below
   }
   // The promise: every vertex, exactly; raise r if needed, then check again.
   const ValidationResult check = validateExact(points, radius, body.vertices);
@@ -319,11 +349,14 @@ void applyPointsSpec(const std::string& spec, FitOptions& options) {
 
 FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitOptions& options,
                    const FitProgress& progress) {
-  if (!options.points_auto) return fitFixed(body, source, options, progress);
+  const CanonicalTargets canonical = canonicalTargets(body);
+  if (!options.points_auto) return fitFixed(body, canonical, source, options, progress);
   // --points auto: fits at n = 1, 2, ... until vol(n) <= (1 + TOL) vol(n + 1); n = kAutoMaxPoints
   // if no smaller n qualifies. The volumes compared are the validated exact ones.
   const auto start = std::chrono::steady_clock::now();
   std::vector<FittedBody> fits;
+  std::vector<std::vector<Vec3>> canonical_fits;  // fits[k]'s points in the canonical frame
+  canonical_fits.reserve(kAutoMaxPoints);         // `fewer` below points into it
   std::vector<double> volumes;
   FitOptions fixed = options;
   fixed.points_auto = false;
@@ -333,8 +366,9 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
       if (progress) progress(std::min(1.0, (n - 1 + fraction) / kAutoMaxPoints));
     };
     // The fit at n = 1 (for n = 2) or 2 (for n >= 3) is the fewer-points start: reuse it.
-    const std::vector<Vec3>* fewer = n < 2 ? nullptr : &fits[n == 2 ? 0 : 1].shape.points();
-    fits.push_back(fitFixed(body, source, fixed, part, fewer));
+    const std::vector<Vec3>* fewer = n < 2 ? nullptr : &canonical_fits[n == 2 ? 0 : 1];
+    canonical_fits.emplace_back();
+    fits.push_back(fitFixed(body, canonical, source, fixed, part, fewer, &canonical_fits.back()));
     volumes.push_back(fits.back().stats.volume);
   };
   fitAt(1);

@@ -3,7 +3,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/optimal_bounding_box.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -140,21 +139,10 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
 
 }  // namespace
 
-Eigen::Matrix3d principalAxes(std::span<const Vec3> targets) {
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& p : targets) mean += p;
-  mean /= static_cast<double>(targets.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : targets) covariance += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  return solver.eigenvectors().transpose();
-}
-
 std::vector<Eigen::Matrix3d> boxFrames(std::span<const Vec3> targets) {
   std::vector<Eigen::Matrix3d> frames;
-  // CGAL's OBB needs at least 4 points; with fewer the other frames do.
+  // CGAL's OBB needs at least 4 points; with fewer the other frame does.
   if (targets.size() >= 4) frames.push_back(obbAxes(targets));
-  frames.push_back(principalAxes(targets));
   frames.push_back(Eigen::Matrix3d::Identity());
   return frames;
 }

@@ -1,6 +1,9 @@
 // Fitting one body, end to end (paper Sec. V-B; DESIGN.md, "ssch-fit"):
-//   hull vertices (hull_points.hpp) -> random initial guesses (initial_guess.hpp) -> SLP
-//   (slp_optimizer.hpp) -> exact validation of every vertex, raising r if needed (validation.hpp).
+//   hull vertices (hull_points.hpp) -> their canonical frame (canonical_frame.hpp) -> random
+//   initial guesses (initial_guess.hpp) -> SLP (slp_optimizer.hpp) -> back to the body's frame
+//   -> exact validation of every vertex, raising r if needed (validation.hpp).
+// The search runs in the canonical frame so that its result does not depend on the orientation
+// of the mesh (issue 4): a body and a rotated or mirrored copy of it fit to the same volume.
 // The paper runs the SLP from the single best random initial guess; here it runs from the
 // `slp_starts` best distinct random guesses, from a greedy one and from bounding-box ones
 // (initial_guess.hpp) and from the best fit at fewer points (for n = 2 the fit at n = 1, the
@@ -84,7 +87,7 @@ struct FitStats {
   std::string volume_mode = "exact";  ///< what it minimised: "exact" or "support-grid"
   int slp_starts = 0;                 ///< local optimizer runs made
   /// The start that won: "random K" (restart K), "greedy", "sphere" (n = 2) or "capsule"
-  /// (n >= 3) (the fewer-points start), "box obb", "box pca" or "box axes".
+  /// (n >= 3) (the fewer-points start), "box obb" or "box pca".
   std::string best_start;
   int slp_iterations = 0;  ///< of the run that won
   bool slp_converged = true;

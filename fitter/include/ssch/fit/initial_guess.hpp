@@ -44,10 +44,10 @@ struct InitialGuessOptions {
 /// InitialGuess::restart of the starts that are not random picks.
 inline constexpr int kGreedyStart = -1;
 inline constexpr int kCapsuleStart = -2;  ///< the best fit at fewer points (fitter.hpp)
-/// Box starts (boxStarts): kBoxStart - f for frame f (0 CGAL's optimal OBB, 1 the principal axes,
-/// 2 the body's own axes).
+/// Box starts (boxStarts): kBoxStart - f for frame f (0 CGAL's optimal OBB, 1 the targets' own
+/// axes, which are the canonical frame's, i.e. the principal axes, when the fitter calls it).
 inline constexpr int kBoxStart = -3;
-inline constexpr int kBoxFrames = 3;
+inline constexpr int kBoxFrames = 2;
 
 struct InitialGuess {
   std::vector<Vec3> points;
@@ -67,13 +67,11 @@ using RestartProgress = std::function<void(int done, int total)>;
 /// which random picks rarely all hit; `restart` is kGreedyStart.
 InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
 
-/// Rows: the principal axes of the targets (eigenvectors of their covariance, by increasing
-/// eigenvalue).
-Eigen::Matrix3d principalAxes(std::span<const Vec3> targets);
-
 /// Deterministic starts from bounding boxes of the targets (an extension of the paper), one per
-/// frame: CGAL's optimal oriented bounding box (oriented_bounding_box, fixed seed), the principal
-/// axes of the targets, and the body's own axes (CAD meshes are mostly modelled along them). In
+/// frame: CGAL's optimal oriented bounding box (oriented_bounding_box, fixed seed) and the
+/// targets' own axes (the fitter passes targets in their canonical frame, canonical_frame.hpp, so
+/// these are the principal axes; the CAD frame's axes are not used, since the fit must not depend
+/// on them: on mirror-image links they gave different volumes, issue 4). In
 /// each frame, with half-extents a >= b >= c about the box's centre: for n >= 8 the box's 8
 /// corners (conv P is the box, which contains every target: r = 0 by eq. 34); for 4 <= n < 8 the
 /// 4 corners of the mid-section spanned by the two largest axes (a rounded slab, r about c); for
@@ -86,7 +84,8 @@ std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
                                     std::span<const Eigen::Matrix3d> frames);
 
 /// The frames of boxStarts, rows the axes: CGAL's optimal oriented bounding box of `targets` (if
-/// there are at least 4; fixed seed, so deterministic), their principal axes, the identity. They
+/// there are at least 4; fixed seed, so deterministic, and given the targets in canonical order
+/// and frame, the same for a body in any orientation up to rounding), and the identity. They
 /// do not depend on n, so a fit computes them once for its searches at n and at fewer points
 /// (fitter.cpp; at n >= 3 those are three searches): CGAL's OBB search alone takes 0.4 to 0.9 s on
 /// baxter's 2562-corner links (fit_bench's obb rows, at load 4 to 6).
