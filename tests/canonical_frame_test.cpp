@@ -195,21 +195,23 @@ TEST(FitOrientation, PandaFingersFitToTheSameVolume) {
   EXPECT_NEAR(left, right, kTolerance * left);
 }
 
-// Two hull vertices closer than the snap quantum merge into one target: a tetrahedron with a
-// corner doubled 1e-12 outward has 5 hull vertices but 4 targets, so n = 4 takes the targets
-// themselves (mapped back), and the validation raises r to contain the fifth vertex.
+// Two hull vertices closer than the snap quantum (about 2e-10 here) merge into one target: an
+// octahedron's bottom corner split into two 2e-11 apart has 7 hull vertices but 6 targets, so
+// n = 6 takes the targets themselves (mapped back), and the validation raises r to contain the
+// seventh vertex.
 TEST(FitOrientation, HullVerticesCloserThanTheSnapMerge) {
-  const std::vector<Vec3> vertices{Vec3(0, 0, 0), Vec3(0.2, 0, 0), Vec3(0, 0.3, 0), Vec3(0, 0, 0.1),
-                                   Vec3(-1e-12, -1e-12, -1e-12)};
-  const BodyPoints body = prepareBody(vertices, "tetrahedron");
-  ASSERT_EQ(body.hull.size(), 5u);
-  EXPECT_EQ(canonicalPoints(canonicalFrame(body.hull), body.hull).size(), 4u);
+  const std::vector<Vec3> vertices{Vec3(0.1, 0, 0),      Vec3(-0.1, 0, 0), Vec3(0, 0.1, 0),
+                                   Vec3(0, -0.1, 0),     Vec3(0, 0, 0.1),  Vec3(1e-11, 0, -0.1),
+                                   Vec3(-1e-11, 0, -0.1)};
+  const BodyPoints body = prepareBody(vertices, "octahedron");
+  ASSERT_EQ(body.hull.size(), 7u);
+  EXPECT_EQ(canonicalPoints(canonicalFrame(body.hull), body.hull).size(), 6u);
   FitOptions options;
-  options.points = 4;
+  options.points = 6;
   options.restarts = 10;
-  const FittedBody fit = fitBody(body, "tetrahedron", options);
-  EXPECT_EQ(fit.shape.points().size(), 4u);
-  EXPECT_LE(fit.shape.radius(), 1e-11);
+  const FittedBody fit = fitBody(body, "octahedron", options);
+  EXPECT_EQ(fit.shape.points().size(), 6u);
+  EXPECT_LE(fit.shape.radius(), 2.5e-10);  // the snap moved each target by <= half a quantum
   EXPECT_EQ(validateExact(fit.shape.points(), fit.shape.radius(), body.vertices).violations, 0u);
   for (const Vec3& v : vertices) {
     EXPECT_TRUE(containsExactly(fit.shape.points(), fit.shape.radius(), v));
