@@ -18,6 +18,7 @@
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "ssch/fit/primitive_mesh.hpp"
+#include "ssch/fit/slp_optimizer.hpp"
 #include "ssch/fit/validation.hpp"
 #include "support/source_dir.hpp"
 #include "test_random.hpp"
@@ -192,32 +193,37 @@ TEST(FitAgainstOptimalCapsule, NeverLargerOnCubes) {
               cubes.size(), worst);
 }
 
-/// The ee_link cube as the benchmark fits it (1000 restarts, one thread) from the random and
-/// greedy starts only: ends at the circumscribed sphere, 3.08% above the optimal capsule (the
-/// defect, shown so the test below is known to detect it); with the fewer-points start (the
-/// sphere, n = 1, doubled), the SLP leaves the sphere along a face normal and reaches the optimal
-/// capsule, without the box starts.
+/// The ee_link cube and the sphere start's split: the SLP from the minimum sphere's centre
+/// doubled stays at the circumscribed sphere, 3.08% above the optimal capsule (at two coincident
+/// points every distance gradient goes to one of them, so the LP sees no symmetric stretch: the
+/// defect, shown so the test is known to detect it); split into a short segment along an axis,
+/// it reaches the optimal capsule, and so does the whole fit. (With 1000 restarts the random
+/// picks used to end at the sphere too, in the cube's CAD frame; in the fit's canonical frame,
+/// canonical_frame.hpp, they reach the capsule.)
 TEST(FitAgainstOptimalCapsule, SphereStartReachesTheCubesCapsule) {
   const std::vector<Vec3> cube = boxVertices(Vec3(0.01, 0.01, 0.01));
   const BodyPoints body = prepareBody(cube, "ee_link");
   const double capsule = oracle::optimalCapsule(cube).volume();
   const double sphere = 4.0 / 3.0 * std::numbers::pi * std::pow(0.005 * std::sqrt(3.0), 3);
+  const FitObjective objective(body.hull);
+  const Vec3 centre = Vec3::Zero();  // the cube's (and its minimum sphere's) centre
+  const double doubled = optimizeSlp(objective, {centre, centre}, SlpOptions{}).volume;
+  EXPECT_NEAR(doubled / sphere, 1.0, 1e-9);
+  EXPECT_GT(doubled, 1.03 * capsule);
+  const Vec3 offset(1e-3 * objective.scale(), 0.0, 0.0);
+  const double split =
+      optimizeSlp(objective, {centre - offset, centre + offset}, SlpOptions{}).volume;
+  EXPECT_LE(split, capsule * (1 + 1e-6));
   FitOptions options;
   options.points = 2;
   options.threads = 1;
   options.box_starts = false;
-  options.capsule_start = false;
-  const double random_only = fitBody(body, "ee_link", options).stats.volume;
-  EXPECT_NEAR(random_only / sphere, 1.0, 1e-9);
-  EXPECT_GT(random_only, 1.03 * capsule);
-  options.capsule_start = true;
   const FittedBody fit = fitBody(body, "ee_link", options);
-  EXPECT_EQ(fit.stats.best_start, "sphere");
   EXPECT_LE(fit.stats.volume, capsule * (1 + 1e-6));
   std::printf(
-      "ee_link at n = 2 / optimal capsule: %.9f from random picks, %.9f with the sphere "
-      "start\n",
-      random_only / capsule, fit.stats.volume / capsule);
+      "ee_link at n = 2 / optimal capsule: %.9f from the doubled sphere, %.9f split, %.9f fitted "
+      "(best start: %s)\n",
+      doubled / capsule, split / capsule, fit.stats.volume / capsule, fit.stats.best_start.c_str());
 }
 
 }  // namespace

@@ -90,7 +90,10 @@ TEST(FitNlopt, EveryVariantRecoversARodAndIsValidated) {
                          4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   const BodyPoints body = prepareBody(points, "rod");
   // tolerance: how far above the capsule the optimizer may stop (MMA and COBYLA converge
-  // slowly near the end; their evaluations are capped to keep the test fast).
+  // slowly near the end; their evaluations are capped to keep the test fast). 3e-8 for the
+  // others: the search sees the hull vertices snapped to 2^-30 of the body's size
+  // (canonical_frame.hpp), and the validation raises r to contain the original ones (measured:
+  // about 1e-8 above the capsule).
   struct Variant {
     const char* name;
     Optimizer optimizer;
@@ -98,9 +101,9 @@ TEST(FitNlopt, EveryVariantRecoversARodAndIsValidated) {
     double tolerance;
   };
   for (const Variant& v :
-       {Variant{"slp analytic", Optimizer::kSlp, Derivatives::kAnalytic, 1e-9},
-        Variant{"slp numeric", Optimizer::kSlp, Derivatives::kNumeric, 1e-9},
-        Variant{"nlopt-slsqp", Optimizer::kNloptSlsqp, Derivatives::kAnalytic, 1e-9},
+       {Variant{"slp analytic", Optimizer::kSlp, Derivatives::kAnalytic, 3e-8},
+        Variant{"slp numeric", Optimizer::kSlp, Derivatives::kNumeric, 3e-8},
+        Variant{"nlopt-slsqp", Optimizer::kNloptSlsqp, Derivatives::kAnalytic, 3e-8},
         Variant{"nlopt-mma", Optimizer::kNloptMma, Derivatives::kAnalytic, 1e-3},
         Variant{"nlopt-cobyla", Optimizer::kNloptCobyla, Derivatives::kAnalytic, 1e-3}}) {
     FitOptions options;

@@ -259,7 +259,9 @@ TEST(FitOptimizer, RecoversATessellatedCapsule) {
   EXPECT_NEAR(body.shape.radius(), radius, 1e-3 * radius);
   const double capsule = std::numbers::pi * radius * radius * length +
                          4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
-  EXPECT_LE(body.stats.volume, capsule * (1 + 1e-9));  // the vertices fit the true capsule
+  // The vertices fit the true capsule; 3e-8: the search sees them snapped to 2^-30 of the size
+  // (canonical_frame.hpp), the validation raises r to contain the originals (measured 1.1e-8).
+  EXPECT_LE(body.stats.volume, capsule * (1 + 3e-8));
   EXPECT_GT(body.stats.volume, 0.99 * capsule);
   std::printf(
       "capsule: end points off by %.2e and %.2e of the length, r off by %.2e relative, "

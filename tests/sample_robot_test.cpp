@@ -37,6 +37,7 @@
 #include <utility>
 #include <vector>
 
+#include "oracle/exact_points.hpp"
 #include "ssch/model_json.hpp"
 #include "support/source_dir.hpp"
 
@@ -313,6 +314,20 @@ ContainmentResult exactContainment(const Eigen::Vector3d& x, const std::vector<C
   ContainmentResult res;
   res.inside = CGAL::is_positive(den) && num <= r * r * den;
   res.distance = std::sqrt(std::max(CGAL::to_double(num) / CGAL::to_double(den), 0.0));
+  if (!res.inside) {
+    // Polytope_distance_d misjudges some degenerate inputs: the fitted torso3 (8 points, faces
+    // exactly z = const) has a vertex exactly r above its top face, which it reported outside.
+    // A point it calls outside is decided by the oracle's exact GJK (Gmpzf; no ssch code).
+    std::vector<ssch::oracle::ExactPoint> exact_hull;
+    for (const CgalPoint& q : hull) {
+      exact_hull.push_back({CGAL::Gmpzf(CGAL::to_double(q.hx())),
+                            CGAL::Gmpzf(CGAL::to_double(q.hy())),
+                            CGAL::Gmpzf(CGAL::to_double(q.hz()))});
+    }
+    const ssch::oracle::ExactSquaredDistance d = ssch::oracle::exactSquaredHullDistance(
+        exact_hull, {{CGAL::Gmpzf(x.x()), CGAL::Gmpzf(x.y()), CGAL::Gmpzf(x.z())}});
+    res.inside = d.num <= r * r * d.den;
+  }
   return res;
 }
 
