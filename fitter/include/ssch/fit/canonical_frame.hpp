@@ -3,9 +3,9 @@
 // V(r; P) is equivariant under every isometry x -> R x + t (R orthogonal, reflections included),
 // so a fit found in the canonical frame is a fit of the same volume in the original one. A body
 // and any rigidly moved or mirrored copy of it have the same canonical coordinates up to
-// rounding, so every frame-dependent step of the search (the random picks, which index the
-// targets; the box starts; the SLP's axis-aligned step box and coordinate-wise difference
-// quotients) sees the same problem.
+// rounding, and bit-identical ones after the snap of canonicalPoints, so every frame-dependent
+// step of the search (the random picks, which index the targets; the box starts; the SLP's
+// axis-aligned step box and coordinate-wise difference quotients) sees the same problem.
 //
 // The frame: origin at the centroid of the points; axes the principal axes of their covariance,
 // longest first, each signed so that the third moment along it is >= 0. Eigenvalues closer than
