@@ -92,8 +92,8 @@ inline std::size_t supportIndex(std::span<const Vec3> points, const Vec3& direct
 
 /// supportIndex(points_a, -direction) and supportIndex(points_b, direction), the two scans of a GJK
 /// iteration on A - B (eq. 14), in one call: GJK_r runs them hundreds of times per real-time
-/// cycle, and two calls, each with its own direction in memory, cost about a fifth of a short
-/// scan (callgrind).
+/// cycle, and two calls, each with its own direction in memory, cost about 16 instructions more
+/// per iteration (callgrind; a scan of 16 points is about 125).
 inline detail::SupportPair supportIndices(std::span<const Vec3> points_a,
                                           std::span<const Vec3> points_b, const Vec3& direction) {
   return detail::hasAvx2() ? detail::supportPairAvx2(points_a, points_b, direction)
