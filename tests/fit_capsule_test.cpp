@@ -83,19 +83,12 @@ TEST(CapsuleOracle, RecoversCapsulesAndBeatsThePcaCapsule) {
   }
 }
 
-Eigen::Matrix3d randomRotation(Random& random) {
-  return Eigen::Quaterniond(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
-                            random.uniform(-1, 1))
-      .normalized()
-      .toRotationMatrix();
-}
-
 /// Test clouds: boxes, ellipsoid surfaces and rods of random proportions and orientations.
 std::vector<std::vector<Vec3>> clouds(int count, std::uint64_t seed) {
   Random random(seed);
   std::vector<std::vector<Vec3>> out;
   for (int c = 0; c < count; ++c) {
-    const Eigen::Matrix3d rotation = randomRotation(random);
+    const Eigen::Matrix3d rotation = random.rotation();
     const Vec3 axes(random.uniform(0.02, 0.3), random.uniform(0.02, 0.1),
                     random.uniform(0.02, 0.1));
     std::vector<Vec3> cloud;
@@ -175,7 +168,7 @@ TEST(FitAgainstOptimalCapsule, NeverLargerOnCubes) {
   std::vector<std::vector<Vec3>> cubes{boxVertices(Vec3(0.01, 0.01, 0.01))};
   Random random(41);
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Matrix3d rotation = randomRotation(random);
+    const Eigen::Matrix3d rotation = random.rotation();
     const Vec3 sides(random.uniform(0.95, 1.05), random.uniform(0.95, 1.05),
                      random.uniform(0.95, 1.05));
     std::vector<Vec3> cube;

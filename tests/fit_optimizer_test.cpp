@@ -26,13 +26,6 @@ namespace {
 
 using test::Random;
 
-Eigen::Matrix3d randomRotation(Random& random) {
-  return Eigen::Quaterniond(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1),
-                            random.uniform(-1, 1))
-      .normalized()
-      .toRotationMatrix();
-}
-
 FittedBody fit(const std::vector<Vec3>& vertices, int n, int restarts, int threads = 2) {
   FitOptions options;
   options.points = n;
@@ -173,7 +166,7 @@ TEST(FitInitialGuess, BoxStartsAreTheBoundingBoxAndItsMidRectangle) {
   const Vec3 half(0.15, 0.1, 0.05);
   const double box = 8.0 * half.prod();
   Random random(9);
-  const Eigen::Matrix3d rotation = randomRotation(random);
+  const Eigen::Matrix3d rotation = random.rotation();
   std::vector<Vec3> rotated;
   for (const Vec3& p : boxMesh(half, 6)) rotated.push_back(rotation * p + Vec3(0.3, -0.2, 0.1));
   for (const bool turned : {false, true}) {
@@ -219,7 +212,7 @@ TEST(FitOptimizer, OnePointIsTheMinimumEnclosingSphere) {
   double worst = 0.0;
   double seconds = 0.0;
   for (int cloud = 0; cloud < 20; ++cloud) {
-    const Eigen::Matrix3d rotation = randomRotation(random);
+    const Eigen::Matrix3d rotation = random.rotation();
     const Vec3 axes(random.uniform(0.05, 0.5), random.uniform(0.05, 0.5),
                     random.uniform(0.05, 0.5));
     const Vec3 centre = random.inBox(1.0);
@@ -277,7 +270,7 @@ TEST(FitOptimizer, RecoversABoxAtEightPoints) {
   Random random(9);
   const Vec3 half(0.15, 0.1, 0.05);
   const double box = 8.0 * half.prod();
-  const Eigen::Matrix3d rotation = randomRotation(random);
+  const Eigen::Matrix3d rotation = random.rotation();
   std::vector<Vec3> rotated;
   for (const Vec3& p : boxMesh(half, 6)) rotated.push_back(rotation * p + Vec3(0.3, -0.2, 0.1));
   const FittedBody body = fit(rotated, 8, 300);
