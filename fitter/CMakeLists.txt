@@ -21,6 +21,7 @@ add_library(ssch_fit
   src/initial_guess.cpp
   src/line_search.cpp
   src/slp_optimizer.cpp
+  src/refinement.cpp
   src/nlopt_optimizer.cpp
   src/validation.cpp
   src/canonical_frame.cpp

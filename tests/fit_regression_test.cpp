@@ -41,6 +41,7 @@ FitOptions referenceOptions() {
   options.points = 4;
   options.restarts = 100;
   options.slp_starts = 2;
+  options.refine_rounds = 1;  // fewer than the default too: the sanitizer run's time
   options.seed = 1;
   options.threads = 2;  // results are bit-identical for any thread count
   return options;
@@ -50,6 +51,7 @@ nlohmann::json optionsJson(const FitOptions& o) {
   return {{"points", o.points},
           {"restarts", o.restarts},
           {"slp_starts", o.slp_starts},
+          {"refine_rounds", o.refine_rounds},
           {"seed", o.seed},
           {"optimizer", optimizerName(o.optimizer)}};
 }

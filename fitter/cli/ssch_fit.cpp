@@ -7,7 +7,8 @@
 //            [--package-path NAME=DIR]... [--config FILE.json] [--acceleration A]
 //            [--deceleration B] [options]
 //   options: [--points N|auto[:TOL]] [--restarts 1000] [--seed 1] [--slp-starts 4] [--no-greedy]
-//            [--threads T] [--max-iterations 200] [--mesh-out DIR] [--collada-up-axis] [--quiet]
+//            [--refine-rounds R] [--threads T] [--max-iterations 200] [--mesh-out DIR]
+//            [--collada-up-axis] [--quiet]
 //            [--optimizer slp|nlopt-slsqp|nlopt-mma|nlopt-cobyla] [--volume exact|support-grid]
 //            [--gradient analytic|numeric]
 //
@@ -310,6 +311,10 @@ int main(int argc, char** argv) {
                  "run the SLP from this many of the best random initial guesses")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app.add_option("--refine-rounds", s.fit.refine_rounds,
+                 "rounds of iterated local search from the best fit (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   app.add_option("--threads", s.fit.threads, "worker threads (0: all cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 4096));

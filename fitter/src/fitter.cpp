@@ -12,6 +12,7 @@
 #include "ssch/fit/canonical_frame.hpp"
 #include "ssch/fit/fit_objective.hpp"
 #include "ssch/fit/initial_guess.hpp"
+#include "ssch/fit/refinement.hpp"
 #include "ssch/fit/validation.hpp"
 #include "ssch/utf8.hpp"
 #include "ssch/volume.hpp"
@@ -68,6 +69,61 @@ LocalResult optimizeLocally(const FitObjective& objective, const std::vector<Vec
   return result;
 }
 
+int threadCount(const FitOptions& options) {
+  return options.threads > 0 ? options.threads
+                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+/// A local optimization from every start, on up to `threads` threads. Each run is deterministic
+/// and the results are in start order, so what a caller picks from them does not depend on the
+/// threads. A result never has a larger volume than its start (the optimizers only descend; this
+/// makes sure). `progress(share)` (if set) gets the fraction of the iteration budget used.
+std::vector<LocalResult> optimizeStarts(const FitObjective& objective,
+                                        const std::vector<InitialGuess>& starts,
+                                        const FitOptions& options, int threads,
+                                        const std::function<void(double)>& progress) {
+  std::vector<LocalResult> results(starts.size());
+  std::vector<int> iterations(starts.size(), 0);
+  std::mutex mutex;
+  std::atomic<std::size_t> next(0);
+  std::exception_ptr failure;
+  auto work = [&] {
+    try {
+      for (std::size_t k; (k = next.fetch_add(1)) < starts.size();) {
+        std::function<void(int)> on_iteration;
+        if (progress) {
+          on_iteration = [&, k](int iteration) {
+            const std::lock_guard lock(mutex);
+            iterations[k] = iteration;
+            int sum = 0;
+            for (int it : iterations) sum += it;
+            progress(static_cast<double>(sum) / (static_cast<double>(starts.size()) *
+                                                 std::max(1, options.slp.max_iterations)));
+          };
+        }
+        results[k] = optimizeLocally(objective, starts[k].points, options, on_iteration);
+        if (!(results[k].volume <= starts[k].volume)) {
+          results[k].points = starts[k].points;
+          results[k].radius = starts[k].radius;
+          results[k].volume = starts[k].volume;
+        }
+      }
+    } catch (...) {
+      const std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(starts.size());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(starts.size())); ++t) {
+    pool.emplace_back(work);
+  }
+  work();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
 /// The best of the local optimizations at n points from the random, greedy and `extra` starts.
 struct Search {
   LocalResult best;
@@ -76,14 +132,31 @@ struct Search {
   int starts = 0;
 };
 
+/// The refinement of `best` (refinement.hpp) with the options' rounds and seed, its candidates
+/// optimized like the search's starts.
+Refined refineSearch(const FitObjective& objective, const FitOptions& options,
+                     const LocalResult& best) {
+  RefineOptions refine_options;
+  refine_options.rounds = options.refine_rounds;
+  refine_options.seed = options.seed;
+  auto batch = [&](const std::vector<std::vector<Vec3>>& points) {
+    std::vector<InitialGuess> starts(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      starts[k].points = points[k];
+      starts[k].radius = objective.radius(points[k]);
+      starts[k].volume = objective.volume(points[k], starts[k].radius);
+    }
+    return optimizeStarts(objective, starts, options, threadCount(options), {});
+  };
+  return refine(objective, best, refine_options, batch);
+}
+
 Search searchPoints(const FitObjective& objective, const FitOptions& options, int n,
                     std::vector<InitialGuess> extra, const std::function<void(double)>& report) {
   // Shares of the time, for the progress bar only.
   constexpr double kRestartShare = 0.4;
   constexpr double kSlpShare = 0.55;
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = threadCount(options);
   InitialGuessOptions guess_options;
   guess_options.points = n;
   guess_options.restarts = options.restarts;
@@ -96,48 +169,10 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
   if (options.greedy_start) guesses.push_back(greedyInitialGuess(objective, n));
   for (InitialGuess& guess : extra) guesses.push_back(std::move(guess));
 
-  // A local optimization from every start, on up to `threads` threads; each run is
-  // deterministic and the choice is made in start order, so the result does not depend on the
-  // threads.
-  std::vector<LocalResult> results(guesses.size());
-  std::vector<int> iterations(guesses.size(), 0);
-  std::mutex mutex;
-  std::atomic<std::size_t> next(0);
-  std::exception_ptr failure;
-  auto work = [&] {
-    try {
-      for (std::size_t k; (k = next.fetch_add(1)) < guesses.size();) {
-        auto on_iteration = [&, k](int iteration) {
-          const std::lock_guard lock(mutex);
-          iterations[k] = iteration;
-          int sum = 0;
-          for (int it : iterations) sum += it;
-          const double share = static_cast<double>(sum) / (static_cast<double>(guesses.size()) *
-                                                           std::max(1, options.slp.max_iterations));
-          report(kRestartShare + kSlpShare * share);
-        };
-        results[k] = optimizeLocally(objective, guesses[k].points, options, on_iteration);
-        if (!(results[k].volume <= guesses[k].volume)) {  // the optimizers only descend; be sure
-          results[k].points = guesses[k].points;
-          results[k].radius = guesses[k].radius;
-          results[k].volume = guesses[k].volume;
-        }
-      }
-    } catch (...) {
-      const std::lock_guard lock(mutex);
-      if (!failure) failure = std::current_exception();
-      next.store(guesses.size());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(threads, static_cast<int>(guesses.size())); ++t) {
-    pool.emplace_back(work);
-  }
-  work();
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-
-  std::size_t best = 0;
+  const std::vector<LocalResult> results =
+      optimizeStarts(objective, guesses, options, threads,
+                     [&](double share) { report(kRestartShare + kSlpShare * share); });
+  std::size_t best = 0;  // ties: the earlier start
   for (std::size_t k = 1; k < results.size(); ++k) {
     if (results[k].volume < results[best].volume) best = k;
   }
@@ -288,11 +323,18 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
     stats.restarts = std::max(options.restarts, 1);
     stats.initial_volume = search.initial_volume;
     stats.best_start = startName(search.start.restart, n);
-    stats.slp_iterations = search.best.iterations;
-    stats.slp_converged = search.best.converged;
+    stats.refine_rounds = options.refine_rounds;
+    // The search's own result goes on as the next n's fewer-points start (--points auto), as
+    // fixed n's fewer-points search finds it: that search is not refined (so the search at n, and
+    // with it the result before refinement, is bit for bit what it was without refinement).
     if (canonical_fit) *canonical_fit = search.best.points;
-    for (const Vec3& q : search.best.points) points.push_back(canonical.frame.fromFrame(q));
-    radius = search.best.radius;  // validated (and raised if the mapping moved a point) below
+    const Refined refined = refineSearch(objective, options, search.best);
+    stats.slp_starts += refined.candidates;
+    stats.refined = refined.accepted;
+    stats.slp_iterations = refined.best.iterations;
+    stats.slp_converged = refined.best.converged;
+    for (const Vec3& q : refined.best.points) points.push_back(canonical.frame.fromFrame(q));
+    radius = refined.best.radius;  // validated (and raised if the mapping moved a point) below
   }
   // The promise: every vertex, exactly; raise r if needed, then check again.
   const ValidationResult check = validateExact(points, radius, body.vertices);
@@ -408,6 +450,8 @@ nlohmann::json fitJson(const FitStats& s) {
       {"restarts", s.restarts},
       {"slp_starts", s.slp_starts},
       {"best_start", s.best_start},
+      {"refine_rounds", s.refine_rounds},
+      {"refined", s.refined},
       {"seed", s.seed},
       {"slp_iterations", s.slp_iterations},
       {"seconds", s.seconds},

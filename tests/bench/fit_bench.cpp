@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
   int optimizer_restarts = 0;
   int threads = 1;
   int capsule_starts = 8;
+  int refine_rounds = fit::FitOptions{}.refine_rounds;
   std::uint64_t seed = 1;
   std::string csv_file;
   std::string only;
@@ -147,6 +148,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "fitting threads per body")->check(CLI::PositiveNumber);
   app.add_option("--capsule-starts", capsule_starts, "random starts of the optimal capsule");
   app.add_option("--seed", seed, "the fitter's seed");
+  app.add_option("--refine-rounds", refine_rounds,
+                 "the fitter's refinement rounds (FitOptions::refine_rounds; default: its default)")
+      ->check(CLI::Range(0, 1000));
   app.add_option("--only", only, "only bodies whose robot/link contains this");
   app.add_option("--csv", csv_file, "the per-body CSV to write")->required();
   CLI11_PARSE(app, argc, argv);
@@ -202,6 +206,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.threads = threads;
     o.optimizer = optimizer;
+    o.refine_rounds = refine_rounds;
     // With --threads 1 the fit runs on this thread alone: the process's CPU time is the body's.
     const std::clock_t cpu_start = std::clock();
     const fit::FittedBody f = fit::fitBody(body.points, body.robot + "/" + body.link, o);

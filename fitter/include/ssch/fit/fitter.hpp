@@ -12,7 +12,11 @@
 // the problem has local minima (slp_starts = 1 without greedy_start, capsule_start and box_starts
 // is the paper's method). The fewer-points start makes fit(n >= 3) <= fit(2) <= fit(1) by
 // construction (the optimizers only descend); the tests compare fit(2) with an independently
-// computed optimal capsule and fit(1) with CGAL's minimum sphere.
+// computed optimal capsule and fit(1) with CGAL's minimum sphere. The best result is then refined
+// by `refine_rounds` rounds of iterated local search (refinement.hpp: relocating the least useful
+// point, seeded perturbations), which accepts only smaller volumes, so the fit is never larger
+// than without it; the fewer-points starts are the unrefined fits there, so the search before
+// the refinement is the same with or without it.
 // The inputs are a body's vertices in its frame, wherever they came from (a mesh file now, a
 // URDF link's collision geometry later); assembling bodies into a model is separate.
 #pragma once
@@ -58,7 +62,10 @@ struct FitOptions {
   /// n >= 3 (fitter.cpp)
   bool capsule_start = true;
   bool box_starts = true;  ///< and from the bounding-box starts (initial_guess.hpp)
-  int threads = 0;         ///< 0: all hardware threads
+  /// then refines the best result by this many rounds of iterated local search
+  /// (refinement.hpp); 0: no refinement
+  int refine_rounds = 2;
+  int threads = 0;  ///< 0: all hardware threads
   Optimizer optimizer = Optimizer::kSlp;
   VolumeMode volume = VolumeMode::kExact;  ///< what the optimizer minimises (fit_objective.hpp)
   SlpOptions slp;
@@ -89,6 +96,8 @@ struct FitStats {
   /// The start that won: "random K" (restart K), "greedy", "sphere" (n = 2) or "capsule"
   /// (n >= 3) (the fewer-points start), "box obb" or "box pca".
   std::string best_start;
+  int refine_rounds = 0;   ///< FitOptions::refine_rounds (0 when there was no search)
+  int refined = 0;         ///< refinement candidates that lowered the volume (refinement.hpp)
   int slp_iterations = 0;  ///< of the run that won
   bool slp_converged = true;
   double seconds = 0.0;
