@@ -45,7 +45,7 @@ BatchOptimizer slpBatch(const FitObjective& objective) {
 //    with a capsule): copies get equal gradients, so the SLP stays at the circumscribed capsule,
 //    segment 2a, radius sqrt(b^2 + c^2), volume pi r^2 2a + 4/3 pi r^3 (closed form);
 //  - from 8 points 1e-3 apart on the long axis: the SLP stops at 2.68 x the box.
-// The refinement leaves the capsule for a far smaller body (4 rounds, the default), and from the
+// The refinement leaves the capsule for a far smaller body (the default rounds), and from the
 // second minimum reaches the box itself (16 rounds; seeded, so deterministic).
 TEST(FitRefinement, LeavesStuckMinimaOfABoxAndReachesTheBox) {
   const Vec3 half(1.0, 0.6, 0.3);
@@ -124,7 +124,8 @@ TEST(FitRefinement, NeverIncreasesTheVolume) {
       options.seed = static_cast<std::uint64_t>(body + 1);
       const Refined refined = refine(objective, local, options, slpBatch(objective));
       EXPECT_LE(refined.best.volume, local.volume) << "body " << body << " n " << n;
-      EXPECT_EQ(refined.best.volume<local.volume, refined.accepted> 0);
+      const bool smaller = refined.best.volume < local.volume;
+      EXPECT_EQ(smaller, refined.accepted > 0) << "body " << body << " n " << n;
 
       FitOptions fit;
       fit.points = n;
@@ -141,8 +142,8 @@ TEST(FitRefinement, NeverIncreasesTheVolume) {
   RecordProperty("improved_by_more_than_0.1_percent", improved);
 }
 
-// The refinement's draws are seeded: equal for any thread count, different for another seed's
-// fit only through the draws (the result is validated either way).
+// The refinement's draws are seeded and its candidates are taken in order: the fit is bit-identical
+// for any thread count.
 TEST(FitRefinement, BitIdenticalForAnyThreadCount) {
   Random random(7);
   std::vector<Vec3> cloud;
