@@ -124,12 +124,27 @@ std::vector<LocalResult> optimizeStarts(const FitObjective& objective,
   return results;
 }
 
-/// The best of the local optimizations at n points from the random, greedy and `extra` starts.
-struct Search {
+/// A local optimization's result and the start it came from.
+struct Found {
   LocalResult best;
-  InitialGuess start;     ///< where `best` came from
-  double initial_volume;  ///< of the best random pick
-  int starts = 0;
+  InitialGuess start;
+};
+
+/// The search at n points: per block of kRestartBlock restarts, the best local optimization from
+/// that block's random starts and from the greedy and `extra` starts (which every block shares).
+struct Search {
+  std::vector<Found> blocks;  ///< in block order
+  double initial_volume;      ///< of the best random pick
+  int starts = 0;             ///< local optimizations run
+
+  /// The smallest block result; ties: the earlier block.
+  const Found& best() const {
+    std::size_t best = 0;
+    for (std::size_t b = 1; b < blocks.size(); ++b) {
+      if (blocks[b].best.volume < blocks[best].best.volume) best = b;
+    }
+    return blocks[best];
+  }
 };
 
 /// The refinement of `best` (refinement.hpp) with the options' rounds and seed, its candidates
@@ -157,27 +172,49 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
   constexpr double kRestartShare = 0.4;
   constexpr double kSlpShare = 0.55;
   const int threads = threadCount(options);
+  const int restarts = std::max(options.restarts, 1);
+  const int blocks = (restarts + kRestartBlock - 1) / kRestartBlock;
+  std::vector<InitialGuess> shared;
+  if (options.greedy_start) shared.push_back(greedyInitialGuess(objective, n));
+  for (InitialGuess& guess : extra) shared.push_back(std::move(guess));
+
   InitialGuessOptions guess_options;
   guess_options.points = n;
-  guess_options.restarts = options.restarts;
   guess_options.seed = options.seed;
   guess_options.threads = threads;
   guess_options.keep = std::max(options.slp_starts, 1);
-  std::vector<InitialGuess> guesses = randomInitialGuesses(
-      objective, guess_options, [&](int done, int total) { report(kRestartShare * done / total); });
-  const double initial_volume = guesses.front().volume;
-  if (options.greedy_start) guesses.push_back(greedyInitialGuess(objective, n));
-  for (InitialGuess& guess : extra) guesses.push_back(std::move(guess));
-
-  const std::vector<LocalResult> results =
-      optimizeStarts(objective, guesses, options, threads,
-                     [&](double share) { report(kRestartShare + kSlpShare * share); });
-  std::size_t best = 0;  // ties: the earlier start
-  for (std::size_t k = 1; k < results.size(); ++k) {
-    if (results[k].volume < results[best].volume) best = k;
+  Search search{{}, 0.0, 0};
+  std::vector<LocalResult> shared_results;
+  for (int b = 0; b < blocks; ++b) {
+    auto report_block = [&](double within) { report((b + within) / blocks); };
+    guess_options.first_restart = b * kRestartBlock;
+    guess_options.restarts = std::min(restarts, (b + 1) * kRestartBlock);
+    std::vector<InitialGuess> guesses = randomInitialGuesses(
+        objective, guess_options,
+        [&](int done, int total) { report_block(kRestartShare * done / total); });
+    search.initial_volume =
+        b == 0 ? guesses.front().volume : std::min(search.initial_volume, guesses.front().volume);
+    const std::size_t randoms = guesses.size();
+    // The shared starts run once, with the first block's (in one batch, for the threads).
+    if (b == 0) guesses.insert(guesses.end(), shared.begin(), shared.end());
+    std::vector<LocalResult> results =
+        optimizeStarts(objective, guesses, options, threads,
+                       [&](double f) { report_block(kRestartShare + kSlpShare * f); });
+    search.starts += static_cast<int>(results.size());
+    if (b == 0) {
+      shared_results.assign(results.begin() + static_cast<std::ptrdiff_t>(randoms), results.end());
+    } else {
+      guesses.insert(guesses.end(), shared.begin(), shared.end());
+      results.insert(results.end(), shared_results.begin(), shared_results.end());
+    }
+    std::size_t best = 0;  // ties: the earlier start
+    for (std::size_t k = 1; k < results.size(); ++k) {
+      if (results[k].volume < results[best].volume) best = k;
+    }
+    search.blocks.push_back({results[best], guesses[best]});
+    report_block(kRestartShare + kSlpShare);
   }
-  report(kRestartShare + kSlpShare);
-  return {results[best], guesses[best], initial_volume, static_cast<int>(guesses.size())};
+  return search;
 }
 
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
@@ -208,6 +245,7 @@ std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
                                       ? *fewer_fit
                                       : bestSearch(
                                             objective, options, m, [](double) {}, nullptr, frames)
+                                            .best()
                                             .best.points;
   std::vector<std::vector<Vec3>> starts{fewer};
   for (int k = m; k < n; ++k) starts.front().push_back(fewer[k % m]);
@@ -322,14 +360,31 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
     stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);
     stats.initial_volume = search.initial_volume;
-    stats.best_start = startName(search.start.restart, n);
     stats.refine_rounds = options.refine_rounds;
     // The search's own result goes on as the next n's fewer-points start (--points auto), as
     // fixed n's fewer-points search finds it: that search is not refined (so the search at n, and
     // with it the result before refinement, is bit for bit what it was without refinement).
-    if (canonical_fit) *canonical_fit = search.best.points;
-    const Refined refined = refineSearch(objective, options, search.best);
-    stats.slp_starts += refined.candidates;
+    if (canonical_fit) *canonical_fit = search.best().best.points;
+    // Every block's best is refined on its own and the smallest result wins (ties: the earlier
+    // block), so the fit is a minimum over blocks that do not depend on the total number of
+    // restarts: never larger than with fewer restarts, if those were a multiple of
+    // kRestartBlock. Blocks that found the same best (a shared start) refine to the same result.
+    Refined refined;
+    const Found* winner = nullptr;
+    for (std::size_t b = 0; b < search.blocks.size(); ++b) {
+      const Found& found = search.blocks[b];
+      bool repeated = false;
+      for (std::size_t a = 0; a < b; ++a)
+        repeated |= search.blocks[a].best.points == found.best.points;
+      if (repeated) continue;
+      Refined candidate = refineSearch(objective, options, found.best);
+      stats.slp_starts += candidate.candidates;
+      if (!winner || candidate.best.volume < refined.best.volume) {
+        refined = std::move(candidate);
+        winner = &found;
+      }
+    }
+    stats.best_start = startName(winner->start.restart, n);
     stats.refined = refined.accepted;
     stats.slp_iterations = refined.best.iterations;
     stats.slp_converged = refined.best.converged;

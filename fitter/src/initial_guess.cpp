@@ -250,9 +250,10 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
   const std::span<const Vec3> targets = objective.targets();
   const int n = options.points;
   const int restarts = std::max(options.restarts, 1);
+  const int first = std::clamp(options.first_restart, 0, restarts - 1);
   const std::vector<std::uint32_t> picks = randomPicks(targets.size(), n, restarts, options.seed);
 
-  const int chunks = (restarts + kChunk - 1) / kChunk;
+  const int chunks = (restarts - first + kChunk - 1) / kChunk;
   Leaders leaders(std::max(options.keep, 1), n, picks);
   std::mutex leaders_mutex;
   std::atomic<double> bound(kInf);  // leaders.bound(), readable without the lock
@@ -265,8 +266,9 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
     std::size_t start = 0;  // scan hint, per thread: only affects how early restarts are dropped
     try {
       for (int chunk; (chunk = next_chunk.fetch_add(1)) < chunks;) {
-        const int end = std::min(restarts, (chunk + 1) * kChunk);
-        for (int k = chunk * kChunk; k < end; ++k) {
+        const int begin = first + chunk * kChunk;
+        const int end = std::min(restarts, begin + kChunk);
+        for (int k = begin; k < end; ++k) {
           for (int i = 0; i < n; ++i)
             points[i] = targets[picks[static_cast<std::size_t>(k) * n + i]];
           Candidate candidate{kInf, 0.0, k};
@@ -288,8 +290,8 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
           bound.store(leaders.bound(), std::memory_order_relaxed);
         }
         const std::lock_guard lock(leaders_mutex);
-        done += end - chunk * kChunk;
-        if (progress && !failure) progress(done, restarts);
+        done += end - begin;
+        if (progress && !failure) progress(done, restarts - first);
       }
     } catch (...) {
       const std::lock_guard lock(leaders_mutex);

@@ -37,6 +37,16 @@
 namespace ssch::fit {
 
 inline constexpr int kMaxPoints = 16;
+
+/// The search runs in blocks of this many restarts: the local optimizations from each block's
+/// `slp_starts` best random picks (and from the starts every block shares: greedy, fewer points,
+/// boxes) give that block's best, each block's best is refined, and the fit is the smallest.
+/// A block's result does not depend on the total number of restarts, so a fit with more restarts
+/// is never larger than one with a multiple of kRestartBlock fewer (fitter.cpp). Keeping only the
+/// `slp_starts` best picks of all restarts is not monotone: measured on icub `l_foot` at n = 8,
+/// 1000 restarts gave 1.171 x hull and 2000 gave 1.325 (the pick that led to 1.171 was no longer
+/// among the best 4). At most kRestartBlock restarts are one block: the search as before.
+inline constexpr int kRestartBlock = 1000;
 /// --points auto tries n = 1..kAutoMaxPoints.
 inline constexpr int kAutoMaxPoints = 8;
 

@@ -36,6 +36,10 @@ std::vector<std::uint32_t> randomPicks(std::size_t m, int n, int restarts, std::
 struct InitialGuessOptions {
   int points = 4;  ///< n, at most the number of targets
   int restarts = 1000;
+  /// Only restarts first_restart .. restarts - 1 are evaluated (a block of the fitter's search,
+  /// fitter.hpp). Restart k's pick does not depend on `restarts` (randomPicks draws in restart
+  /// order), so a block's picks are the same whatever the total.
+  int first_restart = 0;
   std::uint64_t seed = 1;
   int threads = 1;  ///< worker threads (>= 1)
   int keep = 1;     ///< how many of the best distinct picks to return (>= 1)
@@ -91,7 +95,8 @@ std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
 /// baxter's 2562-corner links (fit_bench's obb rows, at load 4 to 6).
 std::vector<Eigen::Matrix3d> boxFrames(std::span<const Vec3> targets);
 
-/// The best `options.keep` picks (fewer if there are fewer distinct ones), best first.
+/// The best `options.keep` picks among restarts first_restart .. restarts - 1 (fewer if there are
+/// fewer distinct ones), best first. `progress` counts the restarts of that range.
 std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
                                                const InitialGuessOptions& options,
                                                const RestartProgress& progress = {});
