@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "oracle/brute_force_distance.hpp"
@@ -206,6 +208,64 @@ TEST(FitInitialGuess, BoxStartsAreTheBoundingBoxAndItsMidRectangle) {
   }));
 }
 
+// Two offset boxes, the collision boxes of baxter's gripper fingers (l_gripper_l_finger in its
+// URDF): a base [-0.01, 0] x [-0.028, 0.022] x [-0.0002, 0.0168] and a blade [-0.005, 0.005] x
+// [0.0105, 0.024] x [0.00515, 0.11785] on it, by their corners, turned by `rotation`; the base
+// first, then the blade, each corner k with bit 0, 1, 2 choosing the high x, y, z.
+struct Slab {
+  Vec3 lo, hi;
+};
+const Slab kFingerBase{Vec3(-0.01, -0.028, -0.0002), Vec3(0.0, 0.022, 0.0168)};
+const Slab kFingerBlade{Vec3(-0.005, 0.0105, 0.00515), Vec3(0.005, 0.024, 0.11785)};
+
+Vec3 corner(const Slab& box, int k) {
+  return {k & 1 ? box.hi.x() : box.lo.x(), k & 2 ? box.hi.y() : box.lo.y(),
+          k & 4 ? box.hi.z() : box.lo.z()};
+}
+
+std::vector<Vec3> finger(const Eigen::Matrix3d& rotation) {
+  std::vector<Vec3> corners;
+  for (const Slab& box : {kFingerBase, kFingerBlade}) {
+    for (int k = 0; k < 8; ++k) corners.push_back(rotation * corner(box, k));
+  }
+  return corners;
+}
+
+// The frustum starts against closed forms: along z, the top face's rectangle (the blade's top)
+// over the bottom face's (the base's bottom), r by eq. 34 (brute force); on a box every frustum
+// is the box start, so there is none.
+TEST(FitInitialGuess, FrustumStartsSpanTheEndFaces) {
+  const FitObjective objective(convexHull(finger(Eigen::Matrix3d::Identity())).corners);
+  ASSERT_EQ(objective.targets().size(), 14u);  // two of the blade's foot are inside the hull
+  std::vector<Vec3> ends;
+  for (int k = 0; k < 4; ++k) ends.push_back(corner(kFingerBase, k));
+  for (int k = 4; k < 8; ++k) ends.push_back(corner(kFingerBlade, k));
+  bool found = false;
+  for (const InitialGuess& g : boxStarts(objective, 8, boxFrames(objective.targets()))) {
+    if (g.restart > kFrustumStart) continue;
+    ASSERT_EQ(g.points.size(), 8u);
+    bool same = true;
+    for (const Vec3& e : ends) {
+      same = same && std::any_of(g.points.begin(), g.points.end(),
+                                 [&](const Vec3& p) { return (p - e).norm() < 1e-12; });
+    }
+    if (!same) continue;
+    found = true;
+    double r = 0.0;
+    for (const Vec3& x : objective.targets()) {
+      r = std::max(r, oracle::bruteForcePointHullDistance(g.points, x));
+    }
+    EXPECT_NEAR(g.radius, r, 1e-15);
+    EXPECT_GT(g.radius, 0.0);  // the base's top edges stick out of the narrow frustum
+  }
+  EXPECT_TRUE(found) << "no frustum start spans the blade's top and the base's bottom";
+
+  const FitObjective box(convexHull(boxMesh(Vec3(0.15, 0.1, 0.05), 6)).corners);
+  for (const InitialGuess& g : boxStarts(box, 8, boxFrames(box.targets()))) {
+    EXPECT_GT(g.restart, kFrustumStart);
+  }
+}
+
 // (a) n = 1 is the minimum enclosing sphere.
 TEST(FitOptimizer, OnePointIsTheMinimumEnclosingSphere) {
   Random random(11);
@@ -283,6 +343,41 @@ TEST(FitOptimizer, RecoversABoxAtEightPoints) {
   EXPECT_EQ(aligned.stats.hull_vertices, 8u);
   EXPECT_EQ(aligned.shape.radius(), 0.0);
   EXPECT_NEAR(aligned.stats.volume, box, 1e-12);
+}
+
+// (d) The finger at n = 8 is at most a frustum that contains it, in closed form: the blade's top
+// rectangle at z1 = 0.11785 over a rectangle at z0 = -0.0002 whose bounds, interpolated linearly
+// in z, pass every corner (a frustum of two parallel rectangles has those sections); its volume
+// is the prismatoid's, h / 6 (A0 + A1 + 4 A_mid). With the box and random starts alone the fit
+// ended 1.08 x above it (1.224 x the hull, issue 4).
+TEST(FitOptimizer, FingerIsAtMostItsFrustum) {
+  const double z0 = kFingerBase.lo.z();
+  const double z1 = kFingerBlade.hi.z();
+  Vec3 lo = kFingerBase.lo;  // the bottom rectangle's bounds (x, y), widened corner by corner
+  Vec3 hi = kFingerBase.hi;
+  for (const Vec3& p : finger(Eigen::Matrix3d::Identity())) {
+    const double t = (p.z() - z0) / (z1 - z0);  // 0 at the bottom, 1 at the top
+    if (t >= 1.0) continue;
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::min(lo[k], (p[k] - t * kFingerBlade.lo[k]) / (1 - t));
+      hi[k] = std::max(hi[k], (p[k] - t * kFingerBlade.hi[k]) / (1 - t));
+    }
+  }
+  const Vec3 top = kFingerBlade.hi - kFingerBlade.lo;
+  const Vec3 bottom = hi - lo;
+  const double frustum = (z1 - z0) / 6 *
+                         (bottom.x() * bottom.y() + top.x() * top.y() +
+                          (bottom.x() + top.x()) * (bottom.y() + top.y()));
+  Random random(23);
+  for (const bool turned : {false, true}) {
+    const Eigen::Matrix3d rotation =
+        turned ? random.rotation() : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
+    const FittedBody body = fit(finger(rotation), 8, 1000);
+    EXPECT_LE(body.stats.volume, frustum * (1 + 1e-9)) << (turned ? "rotated" : "aligned");
+    std::printf("finger (%s): volume / frustum %.6f, volume / hull %.6f, start %s, %.2f s\n",
+                turned ? "rotated" : "aligned", body.stats.volume / frustum,
+                *body.stats.volume_ratio, body.stats.best_start.c_str(), body.stats.seconds);
+  }
 }
 
 TEST(FitOptimizer, FlatAndCollinearBodies) {

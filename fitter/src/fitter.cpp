@@ -288,6 +288,11 @@ Search bestSearch(const FitObjective& objective, const FitOptions& options, int 
 std::string startName(int restart, int n) {
   if (restart == kGreedyStart) return "greedy";
   if (restart == kCapsuleStart) return n == 2 ? "sphere" : "capsule";
+  if (restart <= kFrustumStart) {
+    static const char* const frames[kBoxFrames] = {"obb", "pca"};
+    const int index = kFrustumStart - restart;
+    return std::string("frustum ") + frames[index / 3] + " " + "xyz"[index % 3];
+  }
   if (restart <= kBoxStart) {
     static const char* const frames[kBoxFrames] = {"box obb", "box pca"};
     return frames[kBoxStart - restart];

@@ -137,6 +137,48 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
   return points;
 }
 
+/// The frustum start of boxStarts in the frame whose rows are `axes`, with axis `height` as its
+/// axis: the bounding rectangle (in the other two axes) of the targets on the top face, at the
+/// top, and that of the targets on the bottom face, at the bottom. Empty if both rectangles are
+/// the targets' whole bounding rectangle: then it is the box start.
+std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes,
+                                int height) {
+  Vec3 lo = Vec3::Constant(kInf);
+  Vec3 hi = Vec3::Constant(-kInf);
+  for (const Vec3& p : targets) {
+    lo = lo.cwiseMin(axes * p);
+    hi = hi.cwiseMax(axes * p);
+  }
+  // A face is the targets within 1e-3 of the extent of its plane: CAD faces are flat to rounding.
+  const Vec3 tolerance = 1e-3 * (hi - lo);
+  const int u = (height + 1) % 3;
+  const int v = (height + 2) % 3;
+  std::vector<Vec3> points;
+  bool box = true;
+  for (const double level : {hi[height], lo[height]}) {
+    Vec3 face_lo = Vec3::Constant(kInf);
+    Vec3 face_hi = Vec3::Constant(-kInf);
+    for (const Vec3& p : targets) {
+      const Vec3 q = axes * p;
+      if (std::abs(q[height] - level) > tolerance[height]) continue;
+      face_lo = face_lo.cwiseMin(q);
+      face_hi = face_hi.cwiseMax(q);
+    }
+    for (const int k : {u, v}) {
+      box = box && face_lo[k] - lo[k] <= tolerance[k] && hi[k] - face_hi[k] <= tolerance[k];
+    }
+    for (int corner = 0; corner < 4; ++corner) {
+      Vec3 q;
+      q[height] = level;
+      q[u] = (corner & 1) ? face_hi[u] : face_lo[u];
+      q[v] = (corner & 2) ? face_hi[v] : face_lo[v];
+      points.push_back(axes.transpose() * q);
+    }
+  }
+  if (box) points.clear();
+  return points;
+}
+
 }  // namespace
 
 std::vector<Eigen::Matrix3d> boxFrames(std::span<const Vec3> targets) {
@@ -164,6 +206,20 @@ std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
     guess.radius = objective.radius(guess.points);
     guess.volume = objective.volume(guess.points, guess.radius);
     guesses.push_back(std::move(guess));
+  }
+  if (points >= 8 && !frames.empty()) {
+    for (int height = 0; height < 3; ++height) {
+      InitialGuess guess;
+      guess.restart = kFrustumStart - 3 * skipped - height;
+      guess.points = frustumPoints(targets, frames.front(), height);
+      if (guess.points.empty()) continue;
+      for (std::size_t k = 0; guess.points.size() < static_cast<std::size_t>(points); ++k) {
+        guess.points.push_back(guess.points[k]);
+      }
+      guess.radius = objective.radius(guess.points);
+      guess.volume = objective.volume(guess.points, guess.radius);
+      guesses.push_back(std::move(guess));
+    }
   }
   return guesses;
 }

@@ -52,6 +52,9 @@ inline constexpr int kCapsuleStart = -2;  ///< the best fit at fewer points (fit
 /// axes, which are the canonical frame's, i.e. the principal axes, when the fitter calls it).
 inline constexpr int kBoxStart = -3;
 inline constexpr int kBoxFrames = 2;
+/// Frustum starts (boxStarts, n >= 8): kFrustumStart - 3 f - a for height axis a of frame f (the
+/// first of boxFrames: f = 0 for CGAL's OBB, or 1 for the targets' own axes without it).
+inline constexpr int kFrustumStart = kBoxStart - kBoxFrames;
 
 struct InitialGuess {
   std::vector<Vec3> points;
@@ -84,6 +87,15 @@ InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
 /// the body, so they rarely give a box-like conv P: on prisms the SLP from them ended in different
 /// minima on mirror-image links. Starts equal to an earlier one are left out; r and the volume are
 /// those of eq. 34. `frames` are boxFrames(objective.targets()).
+///
+/// For n >= 8 also up to three frustum starts, in the first frame only (CGAL's OBB; the targets'
+/// axes without it), one per axis as the height: the bounding rectangle (in the other two axes)
+/// of the top face's targets (those within 1e-3 of the extent of the top plane), at the top, and
+/// the bottom face's, at the bottom; left out where both are the whole bounding rectangle (then
+/// it is the box start). Flanges, feet and the two offset boxes of baxter's gripper fingers are
+/// wide at one end and narrow at the other: there the SLP from the box and the random picks
+/// ended at 1.22 x the hull at n = 8, from the frustum at 1.05 (issue 4; the OBB frame found all
+/// of the measured gains, the second frame none, so it is not used).
 std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
                                     std::span<const Eigen::Matrix3d> frames);
 
