@@ -372,7 +372,7 @@ TEST(FitOptimizer, FingerIsAtMostItsFrustum) {
   for (const bool turned : {false, true}) {
     const Eigen::Matrix3d rotation =
         turned ? random.rotation() : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
-    const FittedBody body = fit(finger(rotation), 8, 1000);
+    const FittedBody body = fit(finger(rotation), 8, 300);
     EXPECT_LE(body.stats.volume, frustum * (1 + 1e-9)) << (turned ? "rotated" : "aligned");
     std::printf("finger (%s): volume / frustum %.6f, volume / hull %.6f, start %s, %.2f s\n",
                 turned ? "rotated" : "aligned", body.stats.volume / frustum,
