@@ -259,6 +259,19 @@ TEST(FitInitialGuess, FrustumStartsSpanTheEndFaces) {
     EXPECT_GT(g.radius, 0.0);  // the base's top edges stick out of the narrow frustum
   }
   EXPECT_TRUE(found) << "no frustum start spans the blade's top and the base's bottom";
+  // At n = 4 the faces' mid-segments along their longer sides (y for both).
+  const std::vector<Vec3> segments{{0, 0.0105, 0.11785},
+                                   {0, 0.024, 0.11785},
+                                   {-0.005, -0.028, -0.0002},
+                                   {-0.005, 0.022, -0.0002}};
+  const std::vector<InitialGuess> starts4 = boxStarts(objective, 4, boxFrames(objective.targets()));
+  EXPECT_TRUE(std::any_of(starts4.begin(), starts4.end(), [&](const InitialGuess& g) {
+    return g.restart <= kFrustumStart &&
+           std::all_of(segments.begin(), segments.end(), [&](const Vec3& e) {
+             return std::any_of(g.points.begin(), g.points.end(),
+                                [&](const Vec3& p) { return (p - e).norm() < 1e-12; });
+           });
+  })) << "no segment frustum at n = 4";
 
   const FitObjective box(convexHull(boxMesh(Vec3(0.15, 0.1, 0.05), 6)).corners);
   for (const InitialGuess& g : boxStarts(box, 8, boxFrames(box.targets()))) {
@@ -374,6 +387,9 @@ TEST(FitOptimizer, FingerIsAtMostItsFrustum) {
         turned ? random.rotation() : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
     const FittedBody body = fit(finger(rotation), 8, 300);
     EXPECT_LE(body.stats.volume, frustum * (1 + 1e-9)) << (turned ? "rotated" : "aligned");
+    // At n = 4 the segment frustum's wedge: 1.323 x the hull, 1.465 without it (no closed form).
+    const FittedBody four = fit(finger(rotation), 4, 300);
+    EXPECT_LE(*four.stats.volume_ratio, 1.33) << (turned ? "rotated" : "aligned");
     std::printf("finger (%s): volume / frustum %.6f, volume / hull %.6f, start %s, %.2f s\n",
                 turned ? "rotated" : "aligned", body.stats.volume / frustum,
                 *body.stats.volume_ratio, body.stats.best_start.c_str(), body.stats.seconds);

@@ -139,10 +139,11 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
 
 /// The frustum start of boxStarts in the frame whose rows are `axes`, with axis `height` as its
 /// axis: the bounding rectangle (in the other two axes) of the targets on the top face, at the
-/// top, and that of the targets on the bottom face, at the bottom. Empty if both rectangles are
-/// the targets' whole bounding rectangle: then it is the box start.
+/// top, and that of the targets on the bottom face, at the bottom; with `segments`, each
+/// rectangle's mid-segment along its longer side instead (a wedge or a tetrahedron, for n = 4).
+/// Empty if both rectangles are the targets' whole bounding rectangle: then it is the box start.
 std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes,
-                                int height) {
+                                int height, bool segments) {
   Vec3 lo = Vec3::Constant(kInf);
   Vec3 hi = Vec3::Constant(-kInf);
   for (const Vec3& p : targets) {
@@ -166,6 +167,17 @@ std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matr
     }
     for (const int k : {u, v}) {
       box = box && face_lo[k] - lo[k] <= tolerance[k] && hi[k] - face_hi[k] <= tolerance[k];
+    }
+    if (segments) {
+      const bool along_u = face_hi[u] - face_lo[u] >= face_hi[v] - face_lo[v];
+      for (int end = 0; end < 2; ++end) {
+        Vec3 q;
+        q[height] = level;
+        q[u] = along_u ? (end ? face_hi[u] : face_lo[u]) : 0.5 * (face_lo[u] + face_hi[u]);
+        q[v] = !along_u ? (end ? face_hi[v] : face_lo[v]) : 0.5 * (face_lo[v] + face_hi[v]);
+        points.push_back(axes.transpose() * q);
+      }
+      continue;
     }
     for (int corner = 0; corner < 4; ++corner) {
       Vec3 q;
@@ -207,11 +219,11 @@ std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
     guess.volume = objective.volume(guess.points, guess.radius);
     guesses.push_back(std::move(guess));
   }
-  if (points >= 8 && !frames.empty()) {
+  if ((points == 4 || points >= 8) && !frames.empty()) {
     for (int height = 0; height < 3; ++height) {
       InitialGuess guess;
       guess.restart = kFrustumStart - 3 * skipped - height;
-      guess.points = frustumPoints(targets, frames.front(), height);
+      guess.points = frustumPoints(targets, frames.front(), height, points == 4);
       if (guess.points.empty()) continue;
       for (std::size_t k = 0; guess.points.size() < static_cast<std::size_t>(points); ++k) {
         guess.points.push_back(guess.points[k]);

@@ -52,8 +52,8 @@ inline constexpr int kCapsuleStart = -2;  ///< the best fit at fewer points (fit
 /// axes, which are the canonical frame's, i.e. the principal axes, when the fitter calls it).
 inline constexpr int kBoxStart = -3;
 inline constexpr int kBoxFrames = 2;
-/// Frustum starts (boxStarts, n >= 8): kFrustumStart - 3 f - a for height axis a of frame f (the
-/// first of boxFrames: f = 0 for CGAL's OBB, or 1 for the targets' own axes without it).
+/// Frustum starts (boxStarts, n = 4 and n >= 8): kFrustumStart - 3 f - a for height axis a of frame
+/// f (the first of boxFrames: f = 0 for CGAL's OBB, or 1 for the targets' own axes without it).
 inline constexpr int kFrustumStart = kBoxStart - kBoxFrames;
 
 struct InitialGuess {
@@ -92,10 +92,13 @@ InitialGuess greedyInitialGuess(const FitObjective& objective, int points);
 /// axes without it), one per axis as the height: the bounding rectangle (in the other two axes)
 /// of the top face's targets (those within 1e-3 of the extent of the top plane), at the top, and
 /// the bottom face's, at the bottom; left out where both are the whole bounding rectangle (then
-/// it is the box start). Flanges, feet and the two offset boxes of baxter's gripper fingers are
-/// wide at one end and narrow at the other: there the SLP from the box and the random picks
-/// ended at 1.22 x the hull at n = 8, from the frustum at 1.05 (issue 4; the OBB frame found all
-/// of the measured gains, the second frame none, so it is not used).
+/// it is the box start). At n = 4 the same with each rectangle's mid-segment along its longer
+/// side. Flanges and the two offset boxes of baxter's gripper fingers are wide at one end and
+/// narrow at the other: there the SLP from the box and the random picks ended at 1.22 x the hull
+/// at n = 8 and 1.46 at n = 4, from the frustum at 1.05 and 1.32 (issue 4). Measured on 84 robot
+/// links: the OBB frame found all of the gains, the second frame none, so it is not used; at
+/// n = 5..7 the segment frustum moved 2 or 3 links by 0.1 to 2 % either way for 1.14 to 1.23 x the
+/// time, so it is not used there.
 std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
                                     std::span<const Eigen::Matrix3d> frames);
 
