@@ -22,6 +22,9 @@
 // docs/fit-benchmark.md): squared constraints reached it from 1 of 40 starts, a lower bound on r
 // lowered in stages from 1 of 16, 4 hops from 2 of 32; the hops also try other basins.
 //
+// Every COBYLA run happens in a forked child killed after --run-timeout seconds: NLopt's COBYLA
+// hung on the 50-gon at H = 3, n = 8 (cobylaWithTimeout); a row counts such runs.
+//
 // Before the prisms, two sanity cases whose optimum is known, the unit cube at n = 8 and the
 // regular tetrahedron at n = 4 (the hull itself, vol/hull 1 with r = 0): the search must reach
 // them or its prism results mean nothing; the exit code is 1 if it does not (`--sanity-only` is
@@ -39,8 +42,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/hull_points.hpp"
@@ -90,8 +99,9 @@ Shape regularTetrahedron() {
 struct SearchOptions {
   int starts = 0;
   std::uint64_t seed = 1;
-  int max_evaluations = 0;  ///< per COBYLA run
-  int hops = 0;             ///< per start: relocate a random point, search again, keep if smaller
+  int max_evaluations = 0;    ///< per COBYLA run
+  int hops = 0;               ///< per start: relocate a random point, search again, keep if smaller
+  double run_timeout = 60.0;  ///< seconds per COBYLA run before it counts as hung
 };
 
 struct Candidate {
@@ -107,7 +117,70 @@ struct SearchResult {
   int within = 0;  ///< starts that ended within 0.1 % of the best
   double seconds = 0.0;
   double evaluations_per_start = 0.0;
+  int hung = 0;  ///< COBYLA runs stopped by the timeout (their start point is used instead)
 };
+
+/// Runs COBYLA from x in a forked child and takes its result back through a pipe. NLopt's
+/// COBYLA can loop forever inside its trust-region subproblem (trstlp), where maxeval and
+/// maxtime are not checked (stevengj/nlopt#370, #118; measured here on the 50-gon at H = 3,
+/// n = 8): a child that has not answered within `timeout` seconds is killed and x is left as it
+/// was. Returns false then. The child computes exactly what the parent would, so results do not
+/// depend on the timeout unless a run hangs.
+bool cobylaWithTimeout(nlopt::opt& opt, std::vector<double>& x, int& evaluations, double timeout) {
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  const pid_t child = fork();
+  if (child < 0) throw std::runtime_error("fork failed");
+  if (child == 0) {
+    close(fd[0]);
+    double value = HUGE_VAL;
+    try {
+      opt.optimize(x, value);
+    } catch (const nlopt::roundoff_limited&) {
+      // x holds the best point found; the parent makes it feasible
+    }
+    std::vector<double> message(x);
+    message.push_back(static_cast<double>(evaluations));
+    const char* bytes = reinterpret_cast<const char*>(message.data());
+    std::size_t left = message.size() * sizeof(double);
+    while (left > 0) {
+      const ssize_t written = write(fd[1], bytes, left);
+      if (written <= 0) _exit(1);
+      bytes += written;
+      left -= static_cast<std::size_t>(written);
+    }
+    _exit(0);
+  }
+  close(fd[1]);
+  std::vector<double> message(x.size() + 1);
+  char* bytes = reinterpret_cast<char*>(message.data());
+  std::size_t left = message.size() * sizeof(double);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  bool complete = true;
+  while (left > 0) {
+    const double remaining =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    pollfd wait{fd[0], POLLIN, 0};
+    if (remaining <= 0.0 || poll(&wait, 1, static_cast<int>(remaining * 1000.0) + 1) <= 0) {
+      complete = false;
+      break;
+    }
+    const ssize_t got = read(fd[0], bytes, left);
+    if (got <= 0) {
+      complete = false;
+      break;
+    }
+    bytes += got;
+    left -= static_cast<std::size_t>(got);
+  }
+  close(fd[0]);
+  if (!complete) kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  if (!complete) return false;
+  std::copy(message.begin(), message.end() - 1, x.begin());
+  evaluations = static_cast<int>(message.back());
+  return true;
+}
 
 /// The problem as COBYLA sees it: x = (p_1, ..., p_n, r) in the shape's units.
 struct Problem {
@@ -172,15 +245,12 @@ SearchResult secondOpinion(const Shape& shape, int n, const SearchOptions& optio
   step[dimension - 1] = 0.1 * circumradius;
   opt.set_initial_step(step);
 
+  SearchResult out;
+  out.best.volume = HUGE_VAL;
   // One local search from x: COBYLA, then feasible for sure (r raised by the largest remaining
   // violation, the volume recomputed).
   auto local = [&](std::vector<double> x) {
-    double value = HUGE_VAL;
-    try {
-      opt.optimize(x, value);
-    } catch (const nlopt::roundoff_limited&) {
-      // x holds the best point found; it is made feasible below
-    }
+    if (!cobylaWithTimeout(opt, x, problem.evaluations, options.run_timeout)) ++out.hung;
     Candidate c;
     problem.unpack(x.data());
     c.points = problem.points;
@@ -209,8 +279,6 @@ SearchResult secondOpinion(const Shape& shape, int n, const SearchOptions& optio
   };
 
   std::vector<double> finals;
-  SearchResult out;
-  out.best.volume = HUGE_VAL;
   long total_evaluations = 0;
   for (int start = 0; start < options.starts; ++start) {
     test::Random random(options.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(start));
@@ -291,6 +359,9 @@ int main(int argc, char** argv) {
   app.add_option("--hops", options.hops,
                  "per start: moves of one random point to a random place, each searched again")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--run-timeout", options.run_timeout,
+                 "seconds before a COBYLA run counts as hung and is killed (NLopt bug)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--sanity-only", sanity_only,
                "only the cube and tetrahedron cases; exit 1 if failed");
   app.add_flag("--print-best", print_best, "print every case's best configuration");
@@ -335,10 +406,12 @@ int main(int argc, char** argv) {
         const SearchResult r = secondOpinion(shape, n, options);
         const double ratio = r.best.volume / shape.hull_volume;
         const bool smaller = r.best.volume < fitted.stats.volume * (1.0 - 1e-3);
-        std::printf("| %s | %g | %d | %.4f | %.4f | %.4f | %d / %d | %.1f | %.1f | %s |\n",
+        const std::string hung =
+            r.hung > 0 ? std::to_string(r.hung) + " COBYLA runs hung (killed)" : "";
+        std::printf("| %s | %g | %d | %.4f | %.4f | %.4f | %d / %d | %.1f | %.1f | %s%s |\n",
                     shape.name.c_str(), height, n, fitter_ratio, ratio,
                     r.best.volume / fitted.stats.volume, r.within, options.starts, fit_seconds,
-                    r.seconds, smaller ? "**SMALLER than the fitter**" : "");
+                    r.seconds, smaller ? "**SMALLER than the fitter** " : "", hung.c_str());
         std::fflush(stdout);
         if (smaller || print_best) {
           flagged_cases.emplace_back(shape, n);
