@@ -141,7 +141,8 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
 /// axis: the bounding rectangle (in the other two axes) of the targets on the top face, at the
 /// top, and that of the targets on the bottom face, at the bottom; with `segments`, each
 /// rectangle's mid-segment along its longer side instead (a wedge or a tetrahedron, for n = 4).
-/// Empty if both rectangles are the targets' whole bounding rectangle: then it is the box start.
+/// Empty if both rectangles are the targets' whole bounding rectangle: a box-like body, which the
+/// box starts cover (at n >= 8 the frustum would be the box itself).
 std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes,
                                 int height, bool segments) {
   Vec3 lo = Vec3::Constant(kInf);
