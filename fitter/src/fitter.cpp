@@ -288,15 +288,12 @@ Search bestSearch(const FitObjective& objective, const FitOptions& options, int 
 std::string startName(int restart, int n) {
   if (restart == kGreedyStart) return "greedy";
   if (restart == kCapsuleStart) return n == 2 ? "sphere" : "capsule";
+  static const char* const frames[kBoxFrames] = {"obb", "pca"};
   if (restart <= kFrustumStart) {
-    static const char* const frames[kBoxFrames] = {"obb", "pca"};
     const int index = kFrustumStart - restart;
     return std::string("frustum ") + frames[index / 3] + " " + "xyz"[index % 3];
   }
-  if (restart <= kBoxStart) {
-    static const char* const frames[kBoxFrames] = {"box obb", "box pca"};
-    return frames[kBoxStart - restart];
-  }
+  if (restart <= kBoxStart) return std::string("box ") + frames[kBoxStart - restart];
   return "random " + std::to_string(restart);
 }
 

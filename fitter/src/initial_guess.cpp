@@ -13,6 +13,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "ssch/fit/radius.hpp"
 
@@ -107,6 +108,15 @@ Eigen::Matrix3d obbAxes(std::span<const Vec3> targets) {
   return axes;
 }
 
+/// `points` followed by exact copies of its first ones up to n, so conv P stays what the starts
+/// span (points spaced along it would be coplanar or collinear only up to rounding).
+std::vector<Vec3> padded(std::vector<Vec3> points, int n) {
+  for (std::size_t k = 0; points.size() < static_cast<std::size_t>(n); ++k) {
+    points.push_back(points[k]);
+  }
+  return points;
+}
+
 /// The start of boxStarts in the frame whose rows are `axes` (orthonormal).
 std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes, int n) {
   Vec3 lo = Vec3::Constant(kInf);
@@ -131,10 +141,7 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
     for (int k = 0; k < axes_used; ++k) p += (corner >> k & 1) ? half[k] : Vec3(-half[k]);
     points.push_back(p);
   }
-  for (std::size_t k = 0; points.size() < static_cast<std::size_t>(n); ++k) {
-    points.push_back(points[k]);
-  }
-  return points;
+  return padded(std::move(points), n);
 }
 
 /// The frustum start of boxStarts in the frame whose rows are `axes`, with axis `height` as its
@@ -145,11 +152,14 @@ std::vector<Vec3> boxPoints(std::span<const Vec3> targets, const Eigen::Matrix3d
 /// box starts cover (at n >= 8 the frustum would be the box itself).
 std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matrix3d& axes,
                                 int height, bool segments) {
+  std::vector<Vec3> local;  // the targets in the frame
+  local.reserve(targets.size());
   Vec3 lo = Vec3::Constant(kInf);
   Vec3 hi = Vec3::Constant(-kInf);
   for (const Vec3& p : targets) {
-    lo = lo.cwiseMin(axes * p);
-    hi = hi.cwiseMax(axes * p);
+    local.push_back(axes * p);
+    lo = lo.cwiseMin(local.back());
+    hi = hi.cwiseMax(local.back());
   }
   // A face is the targets within 1e-3 of the extent of its plane: CAD faces are flat to rounding.
   const Vec3 tolerance = 1e-3 * (hi - lo);
@@ -160,8 +170,7 @@ std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matr
   for (const double level : {hi[height], lo[height]}) {
     Vec3 face_lo = Vec3::Constant(kInf);
     Vec3 face_hi = Vec3::Constant(-kInf);
-    for (const Vec3& p : targets) {
-      const Vec3 q = axes * p;
+    for (const Vec3& q : local) {
       if (std::abs(q[height] - level) > tolerance[height]) continue;
       face_lo = face_lo.cwiseMin(q);
       face_hi = face_hi.cwiseMax(q);
@@ -226,9 +235,7 @@ std::vector<InitialGuess> boxStarts(const FitObjective& objective, int points,
       guess.restart = kFrustumStart - 3 * skipped - height;
       guess.points = frustumPoints(targets, frames.front(), height, points == 4);
       if (guess.points.empty()) continue;
-      for (std::size_t k = 0; guess.points.size() < static_cast<std::size_t>(points); ++k) {
-        guess.points.push_back(guess.points[k]);
-      }
+      guess.points = padded(std::move(guess.points), points);
       guess.radius = objective.radius(guess.points);
       guess.volume = objective.volume(guess.points, guess.radius);
       guesses.push_back(std::move(guess));
