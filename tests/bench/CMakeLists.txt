@@ -27,11 +27,13 @@ target_link_libraries(fit_bench PRIVATE ssch::fit ssch_fit_test_support ssch_fit
 target_compile_definitions(fit_bench PRIVATE SSCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Second opinion on the prisms (docs/fit-benchmark.md, "Second opinion on the prisms"): a
-# multistart COBYLA search independent of the fitter's, against fitBody on regular k-gon prisms.
+# multistart COBYLA search independent of the fitter's, against fitBody on regular k-gon prisms
+# (or, with --links, on links of the robots in ../shared/robots).
 # The ctest runs only its sanity cases (cube at n = 8, tetrahedron at n = 4: vol/hull 1).
 find_package(NLopt REQUIRED)
 add_executable(fit_second_opinion fit_second_opinion.cpp)
 target_include_directories(fit_second_opinion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(fit_second_opinion PRIVATE ssch::fit ssch::core NLopt::nlopt CLI11::CLI11
-                                                 ssch_warnings)
+target_link_libraries(fit_second_opinion PRIVATE ssch::fit ssch::core ssch_fit_test_support
+                                                 NLopt::nlopt CLI11::CLI11 ssch_warnings)
+target_compile_definitions(fit_second_opinion PRIVATE SSCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME fit_second_opinion_sanity COMMAND fit_second_opinion --sanity-only --starts 8)

@@ -25,6 +25,9 @@
 // Every COBYLA run happens in a forked child killed after --run-timeout seconds: NLopt's COBYLA
 // hung on the 50-gon at H = 3, n = 8 (cobylaWithTimeout); a row counts such runs.
 //
+// `--links` runs the same comparison on links of the real robots instead (their hull vertices,
+// with core's hull volume), e.g. the links next to the fitter's median at n = 4.
+//
 // Before the prisms, two sanity cases whose optimum is known, the unit cube at n = 8 and the
 // regular tetrahedron at n = 4 (the hull itself, vol/hull 1 with r = 0): the search must reach
 // them or its prism results mean nothing; the exit code is 1 if it does not (`--sanity-only` is
@@ -42,6 +45,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,6 +55,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "fit_support/robot_bodies.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/point_distance.hpp"
@@ -307,10 +312,42 @@ SearchResult secondOpinion(const Shape& shape, int n, const SearchOptions& optio
   return out;
 }
 
+/// A prism's H for the table; empty for the other shapes.
+std::string heightColumn(const Shape& shape) {
+  if (shape.height <= 0.0) return "";
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", shape.height);
+  return text;
+}
+
+/// The links whose "robot/link" name contains one of `names` (as fit_bench's --only), loaded as
+/// `ssch-fit ROBOT.urdf` loads them; each as its hull vertices, with core's hull volume.
+std::vector<Shape> robotLinks(const std::vector<std::string>& names) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fit::test::robotsDir(SSCH_SOURCE_DIR);
+  std::vector<Shape> shapes;
+  for (const std::string& robot : fit::test::robotNames()) {
+    if (!fs::exists(dir / robot / "robot.urdf")) continue;
+    for (const fit::test::RobotBody& b : fit::test::loadRobotBodies(dir / robot, robot)) {
+      const std::string name = robot + "/" + b.link;
+      const bool wanted = std::any_of(names.begin(), names.end(), [&](const std::string& part) {
+        return name.find(part) != std::string::npos;
+      });
+      if (!wanted) continue;
+      const fit::BodyPoints body = fit::prepareBody(b.vertices, name);
+      if (body.dimension < 3) throw std::invalid_argument(name + " is flat: no volume ratio");
+      shapes.push_back({name, 0.0, body.hull, body.hull_volume});
+    }
+  }
+  if (shapes.empty())
+    throw std::invalid_argument("--links: no link of the robots in " + dir.string() + " matches");
+  return shapes;
+}
+
 void printConfiguration(const Shape& shape, int n, const Candidate& c) {
-  std::printf("\n%s, H = %g, n = %d: r = %.17g, volume = %.17g (vol/hull %.9f), r raised by %.3g\n",
-              shape.name.c_str(), shape.height, n, c.radius, c.volume, c.volume / shape.hull_volume,
-              c.raise);
+  std::printf("\n%s%s%s, n = %d: r = %.17g, volume = %.17g (vol/hull %.9f), r raised by %.3g\n",
+              shape.name.c_str(), shape.height > 0.0 ? ", H = " : "", heightColumn(shape).c_str(),
+              n, c.radius, c.volume, c.volume / shape.hull_volume, c.raise);
   for (const Vec3& p : c.points) std::printf("  %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
 }
 
@@ -344,12 +381,16 @@ int main(int argc, char** argv) {
   std::vector<int> gons{8, 50};
   std::vector<double> heights{0.5, 1, 2, 3, 5, 8};
   std::vector<int> points{4, 8};
+  std::vector<std::string> links;
   SearchOptions options{50, 1, 4000, 4};
   bool sanity_only = false;
   bool print_best = false;
   app.add_option("--gons", gons, "k of the regular k-gon prisms")->check(CLI::Range(3, 1000));
   app.add_option("--heights", heights, "prism heights H (circumradius 1)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--links", links,
+                 "instead of the prisms, the robot links whose robot/link name contains one of "
+                 "these (../shared/robots or $SSCH_ROBOTS_DIR)");
   app.add_option("--points", points, "the n to fit")->check(CLI::Range(1, fit::kMaxPoints));
   app.add_option("--starts", options.starts, "random starts of the second opinion per case")
       ->check(CLI::PositiveNumber);
@@ -378,45 +419,58 @@ int main(int argc, char** argv) {
     return sane ? 0 : 1;
   }
 
+  // The shapes: the prisms, or with --links the named robot links (their hull vertices, which
+  // the fitter contains too: containing them contains the mesh, as the SSCH is convex).
+  std::vector<Shape> shapes;
+  if (links.empty()) {
+    for (int k : gons) {
+      for (double height : heights) shapes.push_back(prism(k, height));
+    }
+  } else {
+    try {
+      shapes = robotLinks(links);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "fit_second_opinion: %s\n", e.what());
+      return 2;
+    }
+  }
+
   std::printf(
       "| shape | H | n | fitter vol/hull | second opinion vol/hull | second / fitter | "
       "starts within 0.1 %% | fitter s | second s | |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::pair<Shape, int>> flagged_cases;
   std::vector<Candidate> flagged;
-  for (int k : gons) {
-    for (double height : heights) {
-      const Shape shape = prism(k, height);
-      const fit::BodyPoints body = fit::prepareBody(shape.vertices, shape.name);
-      for (int n : points) {
-        fit::FitOptions fit_options;
-        fit_options.points = n;
-        fit_options.threads = 1;
-        const auto fit_start = std::chrono::steady_clock::now();
-        const fit::FittedBody fitted = fitBody(body, shape.name, fit_options);
-        const double fit_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
-        // The closed form and core's hull (prepareBody) must agree, or the ratios compare nothing.
-        if (std::abs(body.hull_volume - shape.hull_volume) > 1e-9 * shape.hull_volume) {
-          std::fprintf(stderr, "%s, H = %g: hull volume %.17g, closed form %.17g\n",
-                       shape.name.c_str(), height, body.hull_volume, shape.hull_volume);
-          return 1;
-        }
-        const double fitter_ratio = fitted.stats.volume / shape.hull_volume;
-        const SearchResult r = secondOpinion(shape, n, options);
-        const double ratio = r.best.volume / shape.hull_volume;
-        const bool smaller = r.best.volume < fitted.stats.volume * (1.0 - 1e-3);
-        const std::string hung =
-            r.hung > 0 ? std::to_string(r.hung) + " COBYLA runs hung (killed)" : "";
-        std::printf("| %s | %g | %d | %.4f | %.4f | %.4f | %d / %d | %.1f | %.1f | %s%s |\n",
-                    shape.name.c_str(), height, n, fitter_ratio, ratio,
-                    r.best.volume / fitted.stats.volume, r.within, options.starts, fit_seconds,
-                    r.seconds, smaller ? "**SMALLER than the fitter** " : "", hung.c_str());
-        std::fflush(stdout);
-        if (smaller || print_best) {
-          flagged_cases.emplace_back(shape, n);
-          flagged.push_back(r.best);
-        }
+  for (const Shape& shape : shapes) {
+    const fit::BodyPoints body = fit::prepareBody(shape.vertices, shape.name);
+    // The closed form and core's hull (prepareBody) must agree, or the ratios compare nothing.
+    if (std::abs(body.hull_volume - shape.hull_volume) > 1e-9 * shape.hull_volume) {
+      std::fprintf(stderr, "%s, H = %g: hull volume %.17g, expected %.17g\n", shape.name.c_str(),
+                   shape.height, body.hull_volume, shape.hull_volume);
+      return 1;
+    }
+    for (int n : points) {
+      fit::FitOptions fit_options;
+      fit_options.points = n;
+      fit_options.threads = 1;
+      const auto fit_start = std::chrono::steady_clock::now();
+      const fit::FittedBody fitted = fitBody(body, shape.name, fit_options);
+      const double fit_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
+      const double fitter_ratio = fitted.stats.volume / shape.hull_volume;
+      const SearchResult r = secondOpinion(shape, n, options);
+      const double ratio = r.best.volume / shape.hull_volume;
+      const bool smaller = r.best.volume < fitted.stats.volume * (1.0 - 1e-3);
+      const std::string hung =
+          r.hung > 0 ? std::to_string(r.hung) + " COBYLA runs hung (killed)" : "";
+      std::printf("| %s | %s | %d | %.4f | %.4f | %.4f | %d / %d | %.1f | %.1f | %s%s |\n",
+                  shape.name.c_str(), heightColumn(shape).c_str(), n, fitter_ratio, ratio,
+                  r.best.volume / fitted.stats.volume, r.within, options.starts, fit_seconds,
+                  r.seconds, smaller ? "**SMALLER than the fitter** " : "", hung.c_str());
+      std::fflush(stdout);
+      if (smaller || print_best) {
+        flagged_cases.emplace_back(shape, n);
+        flagged.push_back(r.best);
       }
     }
   }
