@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -158,6 +159,46 @@ TEST(FitInitialGuess, KeepsTheBestDistinctPicksInOrder) {
   EXPECT_DOUBLE_EQ(guesses[0].volume, all[0].first);
   for (std::size_t i = 1; i < guesses.size(); ++i)
     EXPECT_GE(guesses[i].volume, guesses[i - 1].volume);
+}
+
+// Contracted picks: restart k's hull vertices q moved to c + 0.6 (q - c), c the targets'
+// centroid, ranked by their own eq. 34 volume, against a brute-force evaluation of every restart.
+TEST(FitInitialGuess, ContractedPicksMoveTowardTheCentroid) {
+  Random random(4);
+  std::vector<Vec3> cloud;
+  for (int i = 0; i < 60; ++i) cloud.push_back(random.inBox(1.0) + Vec3(2, -1, 0.5));
+  const FitObjective objective(convexHull(cloud).corners);
+  const std::span<const Vec3> targets = objective.targets();
+  InitialGuessOptions options;
+  options.points = 4;
+  options.restarts = 300;
+  options.keep = 3;
+  options.contraction = kContraction;
+  const std::vector<InitialGuess> guesses = randomInitialGuesses(objective, options);
+  ASSERT_EQ(guesses.size(), 3u);
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& q : targets) centroid += q;
+  centroid /= static_cast<double>(targets.size());
+  const std::vector<std::uint32_t> picks =
+      randomPicks(targets.size(), 4, options.restarts, options.seed);
+  auto contracted = [&](int k) {
+    std::vector<Vec3> p;
+    for (int i = 0; i < 4; ++i)
+      p.push_back(centroid + kContraction * (targets[picks[4 * k + i]] - centroid));
+    return p;
+  };
+  std::vector<std::pair<double, int>> all;
+  for (int k = 0; k < options.restarts; ++k) all.push_back({objective.objective(contracted(k)), k});
+  std::sort(all.begin(), all.end());
+  for (std::size_t i = 0; i < guesses.size(); ++i) {
+    EXPECT_EQ(guesses[i].restart, all[i].second);
+    EXPECT_NEAR(guesses[i].volume, all[i].first, 1e-12 * all[i].first);
+    EXPECT_EQ(guesses[i].contraction, kContraction);
+    const std::vector<Vec3> expected = contracted(guesses[i].restart);
+    for (int j = 0; j < 4; ++j) EXPECT_LT((guesses[i].points[j] - expected[j]).norm(), 1e-14);
+  }
+  // The contracted points lie strictly inside the hull, so eq. 34 needs a radius > 0.
+  EXPECT_GT(guesses[0].radius, 0.0);
 }
 
 // The bounding-box starts against closed forms: on a box, the 8 corners of the box (r = 0,

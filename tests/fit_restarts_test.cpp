@@ -2,7 +2,8 @@
 // its best guesses do not depend on the total number of restarts (checked against a brute-force
 // scan), and a fit with more restarts is never larger than one with a multiple of kRestartBlock
 // fewer, on seeded random bodies and on the icub foot whose fit used to grow by 13 % from 1000 to
-// 2000 restarts. The fit stays bit-identical for any thread count with several blocks.
+// 2000 restarts. The fit stays bit-identical for any thread count with several blocks. Baxter's
+// torso reaches, by the contracted starts, the basin an independent search finds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -119,6 +120,23 @@ TEST(FitRestarts, IcubFootDoesNotGrowWithMoreRestarts) {
     return;
   }
   FAIL() << "icub has no l_foot";
+}
+
+// Baxter's torso at n = 4: the picks of hull vertices and every other start ended at 1.577 x the
+// hull; an independent search (fit_second_opinion --links baxter/torso: multistart COBYLA from
+// random points in the bounding box) ends at 1.4984 from 40 of 50 starts, with all four points
+// well inside the body and r = 0.208 m. The contracted starts reach that basin.
+TEST(FitRestarts, BaxterTorsoReachesTheBasinOfTheSecondOpinion) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fit::test::robotsDir(ssch::test::sourceDir()) / "baxter";
+  if (!fs::exists(dir / "robot.urdf")) GTEST_SKIP() << dir << " is absent";
+  for (const fit::test::RobotBody& b : fit::test::loadRobotBodies(dir, "baxter")) {
+    if (b.link != "torso") continue;
+    const BodyPoints body = prepareBody(b.vertices, b.link);
+    EXPECT_LE(fittedVolume(body, 4, kRestartBlock) / body.hull_volume, 1.50);
+    return;
+  }
+  FAIL() << "baxter has no torso";
 }
 
 TEST(FitRestarts, SeveralBlocksAreBitIdenticalForAnyThreadCount) {

@@ -194,6 +194,13 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
         [&](int done, int total) { report_block(kRestartShare * done / total); });
     search.initial_volume =
         b == 0 ? guesses.front().volume : std::min(search.initial_volume, guesses.front().volume);
+    if (options.contracted_starts) {
+      InitialGuessOptions contracted = guess_options;
+      contracted.contraction = kContraction;
+      contracted.keep = kContractedStarts;
+      for (InitialGuess& guess : randomInitialGuesses(objective, contracted))
+        guesses.push_back(std::move(guess));
+    }
     const std::size_t randoms = guesses.size();
     // The shared starts run once, with the first block's (in one batch, for the threads).
     if (b == 0) guesses.insert(guesses.end(), shared.begin(), shared.end());
@@ -285,7 +292,8 @@ Search bestSearch(const FitObjective& objective, const FitOptions& options, int 
   return searchPoints(objective, options, n, std::move(extra), report);
 }
 
-std::string startName(int restart, int n) {
+std::string startName(const InitialGuess& start, int n) {
+  const int restart = start.restart;
   if (restart == kGreedyStart) return "greedy";
   if (restart == kCapsuleStart) return n == 2 ? "sphere" : "capsule";
   static const char* const frames[kBoxFrames] = {"obb", "pca"};
@@ -294,7 +302,7 @@ std::string startName(int restart, int n) {
     return std::string("frustum ") + frames[index / 3] + " " + "xyz"[index % 3];
   }
   if (restart <= kBoxStart) return std::string("box ") + frames[kBoxStart - restart];
-  return "random " + std::to_string(restart);
+  return (start.contraction == 1.0 ? "random " : "contracted ") + std::to_string(restart);
 }
 
 /// The hull vertices in their canonical frame (canonical_frame.hpp), in canonical order: the
@@ -386,7 +394,7 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
         winner = &found;
       }
     }
-    stats.best_start = startName(winner->start.restart, n);
+    stats.best_start = startName(winner->start, n);
     stats.refined = refined.accepted;
     stats.slp_iterations = refined.best.iterations;
     stats.slp_converged = refined.best.converged;

@@ -201,6 +201,12 @@ std::vector<Vec3> frustumPoints(std::span<const Vec3> targets, const Eigen::Matr
   return points;
 }
 
+Vec3 centroidOf(std::span<const Vec3> targets) {
+  Vec3 sum = Vec3::Zero();
+  for (const Vec3& q : targets) sum += q;
+  return sum / static_cast<double>(targets.size());
+}
+
 }  // namespace
 
 std::vector<Eigen::Matrix3d> boxFrames(std::span<const Vec3> targets) {
@@ -278,9 +284,7 @@ InitialGuess greedyInitialGuess(const FitObjective& objective, int points) {
   if (points < 1 || static_cast<std::size_t>(points) > targets.size()) {
     throw std::invalid_argument("greedyInitialGuess: need 1 <= n <= targets");
   }
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : targets) centroid += p;
-  centroid /= static_cast<double>(targets.size());
+  const Vec3 centroid = centroidOf(targets);
   std::size_t first = 0;
   for (std::size_t j = 1; j < targets.size(); ++j) {
     if ((targets[j] - centroid).squaredNorm() > (targets[first] - centroid).squaredNorm())
@@ -328,6 +332,12 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
   const int restarts = std::max(options.restarts, 1);
   const int first = std::clamp(options.first_restart, 0, restarts - 1);
   const std::vector<std::uint32_t> picks = randomPicks(targets.size(), n, restarts, options.seed);
+  const Vec3 centroid = centroidOf(targets);
+  // Point i of restart k; at contraction 1 exactly the hull vertex (no rounding).
+  auto pickPoint = [&](int k, int i) -> Vec3 {
+    const Vec3& q = targets[picks[static_cast<std::size_t>(k) * n + i]];
+    return options.contraction == 1.0 ? q : Vec3(centroid + options.contraction * (q - centroid));
+  };
 
   const int chunks = (restarts - first + kChunk - 1) / kChunk;
   Leaders leaders(std::max(options.keep, 1), n, picks);
@@ -345,8 +355,7 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
         const int begin = first + chunk * kChunk;
         const int end = std::min(restarts, begin + kChunk);
         for (int k = begin; k < end; ++k) {
-          for (int i = 0; i < n; ++i)
-            points[i] = targets[picks[static_cast<std::size_t>(k) * n + i]];
+          for (int i = 0; i < n; ++i) points[i] = pickPoint(k, i);
           Candidate candidate{kInf, 0.0, k};
           if (objective.mode() == VolumeMode::kExact) {
             const SschMeasures hull = measure({points, 0.0});
@@ -389,9 +398,8 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
     guess.restart = c.restart;
     guess.radius = c.radius;
     guess.volume = c.volume;
-    for (int i = 0; i < n; ++i) {
-      guess.points.push_back(targets[picks[static_cast<std::size_t>(c.restart) * n + i]]);
-    }
+    guess.contraction = options.contraction;
+    for (int i = 0; i < n; ++i) guess.points.push_back(pickPoint(c.restart, i));
     guesses.push_back(std::move(guess));
   }
   if (guesses.empty()) throw std::logic_error("randomInitialGuesses: no restart finished");

@@ -5,12 +5,13 @@
 // The search runs in the canonical frame so that its result does not depend on the orientation
 // of the mesh (issue 4): a body and a rotated or mirrored copy of it fit to the same volume.
 // The paper runs the SLP from the single best random initial guess; here it runs from the
-// `slp_starts` best distinct random guesses, from a greedy one and from bounding-box ones
-// (initial_guess.hpp) and from the best fit at fewer points (for n = 2 the fit at n = 1, the
-// sphere, with its point doubled; for n >= 3 the fit at n = 2, the capsule, with the other points
-// on its segment), in parallel, and keeps the smallest result (ties: the earlier start), because
-// the problem has local minima (slp_starts = 1 without greedy_start, capsule_start and box_starts
-// is the paper's method). The fewer-points start makes fit(n >= 3) <= fit(2) <= fit(1) by
+// `slp_starts` best distinct random guesses, from the kContractedStarts best of the same picks
+// moved toward the centroid, from a greedy one and from bounding-box ones (initial_guess.hpp)
+// and from the best fit at fewer points (for n = 2 the fit at n = 1, the sphere, with its point
+// doubled; for n >= 3 the fit at n = 2, the capsule, with the other points on its segment), in
+// parallel, and keeps the smallest result (ties: the earlier start), because the problem has
+// local minima (slp_starts = 1 without greedy_start, contracted_starts, capsule_start and
+// box_starts is the paper's method). The fewer-points start makes fit(n >= 3) <= fit(2) <= fit(1) by
 // construction (the optimizers only descend); the tests compare fit(2) with an independently
 // computed optimal capsule and fit(1) with CGAL's minimum sphere. The best result is then refined
 // by `refine_rounds` rounds of iterated local search (refinement.hpp: relocating the least useful
@@ -39,13 +40,14 @@ namespace ssch::fit {
 inline constexpr int kMaxPoints = 16;
 
 /// The search runs in blocks of this many restarts: the local optimizations from each block's
-/// `slp_starts` best random picks (and from the starts every block shares: greedy, fewer points,
-/// boxes) give that block's best, each block's best is refined, and the fit is the smallest.
-/// A block's result does not depend on the total number of restarts, so a fit with more restarts
-/// is never larger than one with a multiple of kRestartBlock fewer (fitter.cpp). Keeping only the
-/// `slp_starts` best picks of all restarts is not monotone: measured on icub `l_foot` at n = 8,
-/// 1000 restarts gave 1.171 x hull and 2000 gave 1.325 (the pick that led to 1.171 was no longer
-/// among the best 4). At most kRestartBlock restarts are one block: the search as before.
+/// `slp_starts` best random picks and kContractedStarts best contracted ones (and from the starts
+/// every block shares: greedy, fewer points, boxes) give that block's best, each block's best is
+/// refined, and the fit is the smallest. A block's result does not depend on the total number of
+/// restarts, so a fit with more restarts is never larger than one with a multiple of kRestartBlock
+/// fewer (fitter.cpp). Keeping only the `slp_starts` best picks of all restarts is not monotone:
+/// measured on icub `l_foot` at n = 8, 1000 restarts gave 1.171 x hull and 2000 gave 1.325 (the
+/// pick that led to 1.171 was no longer among the best 4). At most kRestartBlock restarts are one
+/// block: the search as before.
 inline constexpr int kRestartBlock = 1000;
 /// --points auto tries n = 1..kAutoMaxPoints.
 inline constexpr int kAutoMaxPoints = 8;
@@ -72,6 +74,8 @@ struct FitOptions {
   /// n >= 3 (fitter.cpp)
   bool capsule_start = true;
   bool box_starts = true;  ///< and from the bounding-box starts (initial_guess.hpp)
+  /// and from the kContractedStarts best contracted picks of each block (initial_guess.hpp)
+  bool contracted_starts = true;
   /// then refines the best result by this many rounds of iterated local search
   /// (refinement.hpp); 0: no refinement
   int refine_rounds = 2;

@@ -43,7 +43,28 @@ struct InitialGuessOptions {
   std::uint64_t seed = 1;
   int threads = 1;  ///< worker threads (>= 1)
   int keep = 1;     ///< how many of the best distinct picks to return (>= 1)
+  /// Each pick's points are moved toward the targets' centroid c: c + contraction (q - c). 1 (the
+  /// paper's start) keeps the hull vertices themselves; contractedStarts (fitter.cpp) uses
+  /// kContraction.
+  double contraction = 1.0;
 };
+
+/// The contraction of the fitter's contracted starts (an extension of the paper). Picks of hull
+/// vertices span conv P out to the body's surface, so their eq. 34 radius is small and their
+/// conv P large; on some bodies the optimum has its points well inside and a large r, and the SLP
+/// from the picks does not move all points inward at once. An independent search
+/// (fit_second_opinion --links: multistart COBYLA from random points in the bounding box) found
+/// such minima: baxter's torso at n = 4 at 1.498 x the hull from 40 of 50 starts, where the fitter
+/// ended at 1.577. Probed with 8 SLP runs from the best of 1000 contracted picks: at 0.6 the
+/// torso reaches 1.498; at 0.3 nothing is found. Measured on the 84 robot links against the
+/// fitter without them (fit_bench --threads 1 --points 4 8, both run side by side): smaller on 3
+/// (the torso -5.0 % at n = 4, panda's hand -1.4 % and icub's l_upper_arm -0.5 % at n = 8), larger
+/// on none by more than 1e-9, for 1.11 x (n = 4) and 1.12 x (n = 8) the CPU time (medians of
+/// per-link ratios).
+inline constexpr double kContraction = 0.6;
+/// How many of the best contracted picks of each block the fitter runs the SLP from. On those
+/// three links the best 2 found every gain the best 4 did, at half the extra time.
+inline constexpr int kContractedStarts = 2;
 
 /// InitialGuess::restart of the starts that are not random picks.
 inline constexpr int kGreedyStart = -1;
@@ -58,9 +79,10 @@ inline constexpr int kFrustumStart = kBoxStart - kBoxFrames;
 
 struct InitialGuess {
   std::vector<Vec3> points;
-  double radius = 0.0;  ///< r(P) of eq. 34
-  double volume = 0.0;  ///< vol V(r; P)
-  int restart = 0;      ///< index of the winning restart, or kGreedyStart, kCapsuleStart
+  double radius = 0.0;       ///< r(P) of eq. 34
+  double volume = 0.0;       ///< vol V(r; P)
+  int restart = 0;           ///< index of the winning restart, or kGreedyStart, kCapsuleStart
+  double contraction = 1.0;  ///< of the random pick (InitialGuessOptions::contraction)
 };
 
 /// Called after each finished chunk with the number of restarts done so far (from any thread,
