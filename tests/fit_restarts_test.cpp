@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -104,22 +106,26 @@ TEST(FitRestarts, MoreBlocksNeverGiveALargerFit) {
   }
 }
 
+/// The body of `robot`'s `link` as ssch-fit sees it; none if ../shared/robots lacks the robot.
+std::optional<BodyPoints> robotLink(const std::string& robot, const std::string& link) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fit::test::robotsDir(ssch::test::sourceDir()) / robot;
+  if (!fs::exists(dir / "robot.urdf")) return std::nullopt;
+  for (const fit::test::RobotBody& b : fit::test::loadRobotBodies(dir, robot)) {
+    if (b.link == link) return prepareBody(b.vertices, b.link);
+  }
+  throw std::invalid_argument(robot + " has no " + link);
+}
+
 // Keeping the 4 best picks of all restarts made icub's l_foot at n = 8 grow from 1.171 x hull at
 // 1000 restarts to 1.325 at 2000 (the pick that led to 1.171 was pushed out of the best 4).
 TEST(FitRestarts, IcubFootDoesNotGrowWithMoreRestarts) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fit::test::robotsDir(ssch::test::sourceDir()) / "icub";
-  if (!fs::exists(dir / "robot.urdf")) GTEST_SKIP() << dir << " is absent";
-  for (const fit::test::RobotBody& b : fit::test::loadRobotBodies(dir, "icub")) {
-    if (b.link != "l_foot") continue;
-    const BodyPoints body = prepareBody(b.vertices, b.link);
-    const double one = fittedVolume(body, 8, kRestartBlock);
-    const double two = fittedVolume(body, 8, 2 * kRestartBlock);
-    EXPECT_LE(two, one * (1 + 1e-9))
-        << "vol/hull " << one / body.hull_volume << " -> " << two / body.hull_volume;
-    return;
-  }
-  FAIL() << "icub has no l_foot";
+  const std::optional<BodyPoints> body = robotLink("icub", "l_foot");
+  if (!body) GTEST_SKIP() << "icub is absent";
+  const double one = fittedVolume(*body, 8, kRestartBlock);
+  const double two = fittedVolume(*body, 8, 2 * kRestartBlock);
+  EXPECT_LE(two, one * (1 + 1e-9))
+      << "vol/hull " << one / body->hull_volume << " -> " << two / body->hull_volume;
 }
 
 // Baxter's torso at n = 4: the picks of hull vertices and every other start ended at 1.577 x the
@@ -127,16 +133,9 @@ TEST(FitRestarts, IcubFootDoesNotGrowWithMoreRestarts) {
 // random points in the bounding box) ends at 1.4984 from 40 of 50 starts, with all four points
 // well inside the body and r = 0.208 m. The contracted starts reach that basin.
 TEST(FitRestarts, BaxterTorsoReachesTheBasinOfTheSecondOpinion) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fit::test::robotsDir(ssch::test::sourceDir()) / "baxter";
-  if (!fs::exists(dir / "robot.urdf")) GTEST_SKIP() << dir << " is absent";
-  for (const fit::test::RobotBody& b : fit::test::loadRobotBodies(dir, "baxter")) {
-    if (b.link != "torso") continue;
-    const BodyPoints body = prepareBody(b.vertices, b.link);
-    EXPECT_LE(fittedVolume(body, 4, kRestartBlock) / body.hull_volume, 1.50);
-    return;
-  }
-  FAIL() << "baxter has no torso";
+  const std::optional<BodyPoints> body = robotLink("baxter", "torso");
+  if (!body) GTEST_SKIP() << "baxter is absent";
+  EXPECT_LE(fittedVolume(*body, 4, kRestartBlock) / body->hull_volume, 1.50);
 }
 
 TEST(FitRestarts, SeveralBlocksAreBitIdenticalForAnyThreadCount) {

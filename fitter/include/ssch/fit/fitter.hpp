@@ -11,9 +11,10 @@
 // doubled; for n >= 3 the fit at n = 2, the capsule, with the other points on its segment), in
 // parallel, and keeps the smallest result (ties: the earlier start), because the problem has
 // local minima (slp_starts = 1 without greedy_start, contracted_starts, capsule_start and
-// box_starts is the paper's method). The fewer-points start makes fit(n >= 3) <= fit(2) <= fit(1) by
-// construction (the optimizers only descend); the tests compare fit(2) with an independently
-// computed optimal capsule and fit(1) with CGAL's minimum sphere. The best result is then refined
+// box_starts is the paper's method). The fewer-points start makes
+// fit(n >= 3) <= fit(2) <= fit(1) by construction (the optimizers only descend); the tests
+// compare fit(2) with an independently computed optimal capsule and fit(1) with CGAL's minimum
+// sphere. The best result is then refined
 // by `refine_rounds` rounds of iterated local search (refinement.hpp: relocating the least useful
 // point, seeded perturbations), which accepts only smaller volumes, so the fit is never larger
 // than without it; the fewer-points starts are the unrefined fits there, so the search before
