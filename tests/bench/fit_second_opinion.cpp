@@ -443,7 +443,8 @@ int main(int argc, char** argv) {
   std::vector<Candidate> flagged;
   for (const Shape& shape : shapes) {
     const fit::BodyPoints body = fit::prepareBody(shape.vertices, shape.name);
-    // The closed form and core's hull (prepareBody) must agree, or the ratios compare nothing.
+    // The expected hull volume (a prism's closed form; a link's hull, of its whole mesh) and core's
+    // hull of these vertices (prepareBody) must agree, or the ratios compare nothing.
     if (std::abs(body.hull_volume - shape.hull_volume) > 1e-9 * shape.hull_volume) {
       std::fprintf(stderr, "%s, H = %g: hull volume %.17g, expected %.17g\n", shape.name.c_str(),
                    shape.height, body.hull_volume, shape.hull_volume);

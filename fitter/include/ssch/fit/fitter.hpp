@@ -14,11 +14,10 @@
 // box_starts is the paper's method). The fewer-points start makes
 // fit(n >= 3) <= fit(2) <= fit(1) by construction (the optimizers only descend); the tests
 // compare fit(2) with an independently computed optimal capsule and fit(1) with CGAL's minimum
-// sphere. The best result is then refined
-// by `refine_rounds` rounds of iterated local search (refinement.hpp: relocating the least useful
-// point, seeded perturbations), which accepts only smaller volumes, so the fit is never larger
-// than without it; the fewer-points starts are the unrefined fits there, so the search before
-// the refinement is the same with or without it.
+// sphere. The best result is then refined by `refine_rounds` rounds of iterated local search
+// (refinement.hpp: relocating the least useful point, seeded perturbations), which accepts only
+// smaller volumes, so the fit is never larger than without it; the fewer-points starts are the
+// unrefined fits there, so the search before the refinement is the same with or without it.
 // The inputs are a body's vertices in its frame, wherever they came from (a mesh file now, a
 // URDF link's collision geometry later); assembling bodies into a model is separate.
 #pragma once

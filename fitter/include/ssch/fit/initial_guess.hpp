@@ -44,8 +44,8 @@ struct InitialGuessOptions {
   int threads = 1;  ///< worker threads (>= 1)
   int keep = 1;     ///< how many of the best distinct picks to return (>= 1)
   /// Each pick's points are moved toward the targets' centroid c: c + contraction (q - c). 1 (the
-  /// paper's start) keeps the hull vertices themselves; contractedStarts (fitter.cpp) uses
-  /// kContraction.
+  /// paper's start) keeps the hull vertices themselves; the fitter's contracted starts
+  /// (searchPoints, fitter.cpp) use kContraction.
   double contraction = 1.0;
 };
 
