@@ -1,5 +1,6 @@
 // Tests of the fitter's mesh loading (assimp): formats, node transforms, Collada units and up
-// axis, ignored points and lines, and the one-line errors on untrusted input.
+// axis, ignored points and lines, and the one-line errors on untrusted input, including the
+// broken geometry that assimp repairs and only logs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,8 @@
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <assimp/DefaultLogger.hpp>
 
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/mesh_loader.hpp"
@@ -152,6 +155,164 @@ TEST_F(FitLoader, ReadsPly) {
   EXPECT_EQ(prepareBody(mesh.vertices(), "t.ply").hull.size(), 4u);
 }
 
+// A unit cube with quadrilateral faces: 6 polygons, 12 triangles.
+const char* kCubeOff =
+    "OFF\n# unit cube\n8 6 0\n"
+    "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+    "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n";
+
+TEST_F(FitLoader, ReadsOffAndCountsPolygonsByTheirTriangles) {
+  const LoadedMesh mesh = loadMesh(write("cube.off", kCubeOff));
+  EXPECT_EQ(mesh.triangles(), 12u);
+  const std::vector<Vec3> vertices = mesh.vertices();
+  EXPECT_EQ(vertices.size(), 8u);
+  for (int k = 0; k < 8; ++k) EXPECT_TRUE(contains(vertices, Vec3(k & 1, (k >> 1) & 1, k >> 2)));
+}
+
+void appendLittleEndian(std::string& out, std::uint32_t value, int bytes) {
+  for (int k = 0; k < bytes; ++k) out.push_back(static_cast<char>((value >> (8 * k)) & 0xFFu));
+}
+
+// The unit tetrahedron as glTF 2.0: positions (4 x float VEC3) then indices (12 x uint16) in one
+// buffer, mesh "tetra" on node "inner" (scale 2) under node "outer" (translation (1, 2, 3)).
+std::string tetraBuffer() {
+  const float positions[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::uint16_t indices[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  std::string bytes(reinterpret_cast<const char*>(positions), sizeof positions);
+  bytes.append(reinterpret_cast<const char*>(indices), sizeof indices);
+  return bytes;
+}
+
+std::string tetraGltf(const std::string& buffer_uri) {
+  return std::string(R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],)") +
+         R"("nodes":[{"name":"outer","translation":[1,2,3],"children":[1]},)" +
+         R"({"name":"inner","mesh":0,"scale":[2,2,2]}],)" +
+         R"("meshes":[{"name":"tetra","primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)" +
+         R"("buffers":[{"byteLength":72)" + buffer_uri + "}]," +
+         R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},)" +
+         R"({"buffer":0,"byteOffset":48,"byteLength":24}],)" +
+         R"("accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3",)" +
+         R"("min":[0,0,0],"max":[1,1,1]},{"bufferView":1,"componentType":5123,"count":12,)" +
+         R"("type":"SCALAR"}]})";
+}
+
+// GLB: the 12-byte header, then the JSON chunk (padded with spaces to 4 bytes) and the BIN chunk.
+std::string tetraGlb() {
+  std::string json = tetraGltf("");
+  json.append((4 - json.size() % 4) % 4, ' ');
+  const std::string buffer = tetraBuffer();
+  std::string out = "glTF";
+  appendLittleEndian(out, 2, 4);
+  appendLittleEndian(out, static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + buffer.size()), 4);
+  appendLittleEndian(out, static_cast<std::uint32_t>(json.size()), 4);
+  out += "JSON" + json;
+  appendLittleEndian(out, static_cast<std::uint32_t>(buffer.size()), 4);
+  out += std::string("BIN\0", 4) + buffer;
+  return out;
+}
+
+TEST_F(FitLoader, ReadsGltfAndGlbThroughTheirNodeTransforms) {
+  write("tetra.bin", tetraBuffer());
+  const std::vector<Vec3> expected = {{1, 2, 3}, {3, 2, 3}, {1, 4, 3}, {1, 2, 5}};
+  for (const fs::path& file :
+       {write("tetra.gltf", tetraGltf(R"(,"uri":"tetra.bin")")), write("tetra.glb", tetraGlb())}) {
+    const LoadedMesh mesh = loadMesh(file);
+    ASSERT_EQ(mesh.parts.size(), 1u) << file;
+    EXPECT_EQ(mesh.parts[0].mesh, "tetra");
+    EXPECT_EQ(mesh.parts[0].node, "outer/inner");
+    EXPECT_EQ(mesh.triangles(), 4u);
+    ASSERT_EQ(mesh.vertices().size(), 4u);
+    for (const Vec3& p : expected) EXPECT_TRUE(contains(mesh.vertices(), p, 0.0)) << file;
+  }
+}
+
+std::uint32_t crc32(const std::string& bytes) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (const unsigned char byte : bytes) {
+    crc ^= byte;
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+// A ZIP archive of `files` (name, content), stored without compression: per file a local header
+// and its bytes, then the central directory and its end record (PKWARE APPNOTE, version 2.0).
+std::string storedZip(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::string out;
+  std::string directory;
+  for (const auto& [name, content] : files) {
+    const auto offset = static_cast<std::uint32_t>(out.size());
+    const auto size = static_cast<std::uint32_t>(content.size());
+    auto header = [&](std::string& to, bool central) {
+      appendLittleEndian(to, central ? 0x02014b50u : 0x04034b50u, 4);
+      if (central) appendLittleEndian(to, 20, 2);  // made by
+      for (const std::uint32_t field : {20u, 0u, 0u, 0u, 0x21u}) appendLittleEndian(to, field, 2);
+      for (const std::uint32_t field : {crc32(content), size, size})
+        appendLittleEndian(to, field, 4);
+      appendLittleEndian(to, static_cast<std::uint32_t>(name.size()), 2);
+      appendLittleEndian(to, 0, 2);  // extra field
+      if (central) {
+        for (int k = 0; k < 3; ++k) appendLittleEndian(to, 0, 2);  // comment, disk, attributes
+        appendLittleEndian(to, 0, 4);
+        appendLittleEndian(to, offset, 4);
+      }
+      to += name;
+    };
+    header(out, false);
+    out += content;
+    header(directory, true);
+  }
+  const auto directory_offset = static_cast<std::uint32_t>(out.size());
+  out += directory;
+  appendLittleEndian(out, 0x06054b50u, 4);
+  const auto count = static_cast<std::uint32_t>(files.size());
+  for (const std::uint32_t field : {0u, 0u, count, count}) appendLittleEndian(out, field, 2);
+  appendLittleEndian(out, static_cast<std::uint32_t>(directory.size()), 4);
+  appendLittleEndian(out, directory_offset, 4);
+  appendLittleEndian(out, 0, 2);
+  return out;
+}
+
+// 3MF: an OPC package (a ZIP) with the unit tetrahedron in millimetres, placed by a build item
+// that scales it by 2 and moves it by (10, 20, 30).
+std::string tetra3mf() {
+  const std::string types =
+      R"(<?xml version="1.0" encoding="UTF-8"?>)"
+      R"(<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">)"
+      R"(<Default Extension="rels" )"
+      R"(ContentType="application/vnd.openxmlformats-package.relationships+xml"/>)"
+      R"(<Default Extension="model" )"
+      R"(ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/></Types>)";
+  const std::string relationships =
+      R"(<?xml version="1.0" encoding="UTF-8"?>)"
+      R"(<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">)"
+      R"(<Relationship Target="/3D/3dmodel.model" Id="rel0" )"
+      R"(Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>)";
+  const std::string model =
+      R"(<?xml version="1.0" encoding="UTF-8"?>)"
+      R"(<model unit="millimeter" xml:lang="en-US" )"
+      R"(xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02"><resources>)"
+      R"(<object id="1" type="model"><mesh><vertices><vertex x="0" y="0" z="0"/>)"
+      R"(<vertex x="1" y="0" z="0"/><vertex x="0" y="1" z="0"/><vertex x="0" y="0" z="1"/>)"
+      R"(</vertices><triangles><triangle v1="0" v2="2" v3="1"/><triangle v1="0" v2="1" v3="3"/>)"
+      R"(<triangle v1="0" v2="3" v3="2"/><triangle v1="1" v2="2" v3="3"/></triangles></mesh>)"
+      R"(</object></resources><build><item objectid="1" transform="2 0 0 0 2 0 0 0 2 10 20 30"/>)"
+      R"(</build></model>)";
+  return storedZip({{"[Content_Types].xml", types},
+                    {"_rels/.rels", relationships},
+                    {"3D/3dmodel.model", model}});
+}
+
+// The build item's transform is applied; the file's unit is not (assimp drops it, and RViz and
+// MoveIt, which read meshes through assimp too, show the numbers as metres: mesh_loader.hpp).
+TEST_F(FitLoader, Reads3mfWithItsBuildTransformAndWithoutItsUnit) {
+  const LoadedMesh mesh = loadMesh(write("tetra.3mf", tetra3mf()));
+  EXPECT_EQ(mesh.triangles(), 4u);
+  ASSERT_EQ(mesh.vertices().size(), 4u);
+  for (const Vec3& p : {Vec3(10, 20, 30), Vec3(12, 20, 30), Vec3(10, 22, 30), Vec3(10, 20, 32)})
+    EXPECT_TRUE(contains(mesh.vertices(), p, 0.0)) << p.transpose();
+}
+
 void expectOneLineError(const fs::path& file, const std::string& what) {
   try {
     const LoadedMesh mesh = loadMesh(file);
@@ -180,6 +341,36 @@ TEST_F(FitLoader, BadInputGivesOneLineErrorsNamingTheFile) {
       write("same.stl", binaryStl({{1, 2, 3, 1, 2, 3, 1, 2, 3}, {1, 2, 3, 1, 2, 3, 1, 2, 3}})),
       "degenerate");
   expectOneLineError(write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"), "no triangles");
+}
+
+// assimp repairs these and only logs it (mesh_loader.cpp, ImportLog): each must be an error.
+TEST_F(FitLoader, GeometryThatAssimpRepairsIsAnError) {
+  std::string clamped = kCubeOff;  // the last face's last index, 7, past the last vertex
+  clamped.resize(clamped.size() - 2);
+  clamped += "8\n";
+  expectOneLineError(write("clamped.off", clamped), "broken geometry: OFF: Vertex index is out");
+  // Shorter than its header: assimp pads it with zero vertices and empty faces (and its own
+  // triangulation, which loadMesh does not run, would abort on those).
+  expectOneLineError(write("short.off", std::string(kCubeOff).substr(0, 40)),
+                     "broken geometry: OFF: The number of verts in the header is incorrect");
+  std::string dropped = tetraGltf(R"(,"uri":"dropped.bin")");
+  std::string buffer = tetraBuffer();
+  buffer[buffer.size() - 2] = 9;  // the last triangle's last index: vertex 9 of 4
+  write("dropped.bin", buffer);
+  expectOneLineError(write("dropped.gltf", dropped),
+                     "broken geometry: Some faces had out-of-range");
+}
+
+// loadMesh uses the application's assimp logger if there is one and leaves none behind if not.
+TEST_F(FitLoader, LeavesAssimpsLoggerAsItFoundIt) {
+  const fs::path cube = write("cube.off", kCubeOff);
+  ASSERT_TRUE(Assimp::DefaultLogger::isNullLogger());
+  (void)loadMesh(cube);
+  EXPECT_TRUE(Assimp::DefaultLogger::isNullLogger());
+  Assimp::Logger* own = Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
+  (void)loadMesh(cube);
+  EXPECT_EQ(Assimp::DefaultLogger::get(), own);
+  Assimp::DefaultLogger::kill();
 }
 
 }  // namespace

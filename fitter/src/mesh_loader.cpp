@@ -1,14 +1,17 @@
 #include "ssch/fit/mesh_loader.hpp"
 
 #include <assimp/config.h>
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/LogStream.hpp>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <system_error>
 #include <utility>
 
@@ -44,6 +47,57 @@ void checkReadable(const std::filesystem::path& file, const std::string& source)
     throw InputError(source + ": the file is empty");
 }
 
+/// What assimp logs (warnings and errors) while it reads one file. Some importers repair broken
+/// geometry and only say so in the log, measured on assimp 5.2: OFF moves a face index past the
+/// last vertex onto the last vertex, and pads a file shorter than its header with zero vertices
+/// and empty faces; glTF drops faces with an index out of range. A fit of the repaired geometry
+/// could miss what the file meant, so those messages fail the load (repairMessage). Other
+/// messages, such as OBJ's missing material files on panda's meshes, do not touch the geometry.
+/// assimp's logger is one per process: the imports of loadMesh hold importMutex, and a logger the
+/// application set up itself is used as it is, with this stream attached for the import.
+class ImportLog : public Assimp::LogStream {
+ public:
+  ImportLog() {
+    created_ = Assimp::DefaultLogger::isNullLogger();
+    // No default streams: assimp's default would write AssimpLog.txt into the working folder.
+    if (created_) Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
+    Assimp::DefaultLogger::get()->attachStream(this, kSeverities);
+  }
+  ~ImportLog() override {
+    Assimp::DefaultLogger::get()->detachStream(this, kSeverities);
+    if (created_) Assimp::DefaultLogger::kill();
+  }
+  ImportLog(const ImportLog&) = delete;
+  ImportLog& operator=(const ImportLog&) = delete;
+
+  void write(const char* message) override { messages_.emplace_back(message); }
+
+  /// The first message that reports repaired geometry, without assimp's "Error, T0: " prefix;
+  /// empty if there is none.
+  std::string repairMessage() const {
+    static constexpr std::array<const char*, 4> kRepairs = {"out of range", "out-of-range",
+                                                            "is incorrect", "were dropped"};
+    for (const std::string& message : messages_) {
+      for (const char* repair : kRepairs) {
+        if (message.find(repair) == std::string::npos) continue;
+        const std::size_t prefix = message.find(": ");
+        return oneLine(prefix == std::string::npos ? message : message.substr(prefix + 2));
+      }
+    }
+    return {};
+  }
+
+ private:
+  static constexpr unsigned kSeverities = Assimp::Logger::Warn | Assimp::Logger::Err;
+  bool created_ = false;
+  std::vector<std::string> messages_;
+};
+
+std::mutex& importMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 struct PendingNode {
   const aiNode* node;
   Eigen::Matrix4d transform;  ///< root frame <- node frame
@@ -74,7 +128,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
       continue;
     }
     if (face.mNumIndices == 0) continue;
-    ++part.triangles;
+    part.triangles += face.mNumIndices - 2;  // a polygon's fan triangulation
     for (unsigned k = 0; k < face.mNumIndices; ++k) {
       const unsigned index = face.mIndices[k];
       if (index >= mesh.mNumVertices || mesh.mVertices == nullptr) {
@@ -115,9 +169,21 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
 
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
-  const aiScene* scene = importer.ReadFile(source, aiProcess_Triangulate);
+  // No post-processing: the fit needs only the vertices that faces use, and assimp's own
+  // triangulation asserts (aborting the process) on the empty faces of a truncated OFF file.
+  const aiScene* scene = nullptr;
+  std::string repair;
+  {
+    const std::lock_guard lock(importMutex());
+    const ImportLog log;
+    scene = importer.ReadFile(source, 0);
+    repair = log.repairMessage();
+  }
   if (scene == nullptr) {
     throw InputError(source + ": cannot read the mesh: " + oneLine(importer.GetErrorString()));
+  }
+  if (!repair.empty()) {
+    throw InputError(source + ": broken geometry: " + repair);
   }
   if (scene->mRootNode == nullptr) throw InputError(source + ": the file holds no triangles");
 

@@ -11,9 +11,15 @@
 // Walking the tree ourselves (rather than aiProcess_PreTransformVertices) keeps every (node, mesh)
 // instance apart, so splitting a file per node or per mesh is a choice over `parts`.
 //
-// Faces are triangulated. Point and line primitives are counted and ignored; vertices used only
-// by them are not part of the mesh. The input is untrusted: every failure is an InputError whose
-// one-line message starts with the file name.
+// A polygon counts as the triangles of its fan (assimp's triangulation is not run: the fit needs
+// only the vertices that faces use). Point and line primitives are counted and ignored; vertices
+// used only by them are not part of the mesh. A 3MF file's unit is not applied: assimp drops it,
+// and RViz and MoveIt show the numbers as metres too.
+//
+// The input is untrusted: every failure is an InputError whose one-line message starts with the
+// file name. That includes geometry that assimp repairs and only logs (an OFF face index past the
+// last vertex, an OFF file shorter than its header, glTF faces with an index out of range): see
+// ImportLog in mesh_loader.cpp.
 #pragma once
 
 #include <cstddef>
