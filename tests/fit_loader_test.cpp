@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <assimp/DefaultLogger.hpp>
 
 #include "ssch/fit/hull_points.hpp"
@@ -359,6 +360,38 @@ TEST_F(FitLoader, GeometryThatAssimpRepairsIsAnError) {
   write("dropped.bin", buffer);
   expectOneLineError(write("dropped.gltf", dropped),
                      "broken geometry: Some faces had out-of-range");
+}
+
+// assimp 5.2 aborts on its own assertions and crashes on some hostile files; loadMesh reads in a
+// child process, so each of those is an error line, not the end of the program.
+TEST_F(FitLoader, AReaderThatCrashesIsAnError) {
+  // A 3MF whose model part no longer matches its CRC: assimp's zip reader asserts (SIGABRT).
+  std::string corrupted = tetra3mf();
+  corrupted[corrupted.find("x=\"1\"") + 3] = '2';
+  expectOneLineError(write("crc.3mf", corrupted), "assimp crashed reading the file (Aborted)");
+#ifdef __SANITIZE_ADDRESS__
+  std::printf("the SIGSEGV case is not run under AddressSanitizer, which reports it itself\n");
+#else
+  // Found by random byte edits of kCubeOff: a byte 0x9f in a face line makes assimp's OFF reader
+  // crash (SIGSEGV).
+  expectOneLineError(write("segv.off", std::string("OFF\n# cu1 0 0\n1 1 0\n0 1 0\n0\x9f"
+                                                   "0 1\n"
+                                                   "1777 0 1\n1 1 1")),
+                     "assimp crashed reading the file (Segmentation fault)");
+#endif
+}
+
+// A header may declare far more elements than its file holds: the reader's memory budget
+// (mesh_loader.cpp, limitMemory) stops it. Before it, this 45-byte file took 3.5 GB and 14 s.
+TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "no memory budget under AddressSanitizer (its shadow memory is terabytes)";
+#endif
+  expectOneLineError(write("big.off", "OFF\n300000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                     "cannot read the mesh: it needs more memory than 1024 MiB");
+  rusage usage{};
+  ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 1536L * 1024) << "KiB, the largest child";
 }
 
 // loadMesh uses the application's assimp logger if there is one and leaves none behind if not.

@@ -2,6 +2,10 @@
 
 #include <assimp/config.h>
 #include <assimp/scene.h>
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -9,11 +13,23 @@
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/LogStream.hpp>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
-#include <mutex>
+#include <new>
 #include <system_error>
 #include <utility>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SSCH_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SSCH_UNDER_ASAN 1
+#endif
+#endif
 
 namespace ssch::fit {
 namespace {
@@ -53,8 +69,8 @@ void checkReadable(const std::filesystem::path& file, const std::string& source)
 /// and empty faces; glTF drops faces with an index out of range. A fit of the repaired geometry
 /// could miss what the file meant, so those messages fail the load (repairMessage). Other
 /// messages, such as OBJ's missing material files on panda's meshes, do not touch the geometry.
-/// assimp's logger is one per process: the imports of loadMesh hold importMutex, and a logger the
-/// application set up itself is used as it is, with this stream attached for the import.
+/// assimp's logger is one per process; the import runs in a child of its own (loadMesh), which
+/// uses a logger the application set up as it is, with this stream attached.
 class ImportLog : public Assimp::LogStream {
  public:
   ImportLog() {
@@ -92,11 +108,6 @@ class ImportLog : public Assimp::LogStream {
   bool created_ = false;
   std::vector<std::string> messages_;
 };
-
-std::mutex& importMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 struct PendingNode {
   const aiNode* node;
@@ -148,25 +159,22 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
   if (part.triangles > 0) out.parts.push_back(std::move(part));
 }
 
-}  // namespace
+/// The child's address-space budget on top of what it inherits: a small file cannot make the
+/// reader allocate gigabytes (measured: a 60-byte OFF header declaring 3e8 vertices took 3.5 GB
+/// and 14 s, a PLY header as much and over 120 s). assimp needs about 2 x a binary STL's size;
+/// compressed glTF and 3MF expand by up to some 20 x.
+constexpr std::uint64_t kMemoryBase = std::uint64_t{1} << 30;
+constexpr std::uint64_t kMemoryPerFileByte = 256;
 
-std::vector<Vec3> LoadedMesh::vertices() const {
-  std::vector<Vec3> all;
-  for (const MeshPart& part : parts)
-    all.insert(all.end(), part.vertices.begin(), part.vertices.end());
-  return all;
+/// The error for an import that ran out of its budget.
+std::string outOfMemory(const std::string& source) {
+  return source + ": cannot read the mesh: it needs more memory than " +
+         std::to_string(kMemoryBase >> 20) + " MiB + " + std::to_string(kMemoryPerFileByte) +
+         " bytes per byte of the file";
 }
 
-std::size_t LoadedMesh::triangles() const {
-  std::size_t count = 0;
-  for (const MeshPart& part : parts) count += part.triangles;
-  return count;
-}
-
-LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
-  const std::string source = file.string();
-  checkReadable(file, source);
-
+/// Reads the file with assimp, in this process (loadMesh runs it in a child).
+LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
   // No post-processing: the fit needs only the vertices that faces use, and assimp's own
@@ -174,13 +182,15 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   const aiScene* scene = nullptr;
   std::string repair;
   {
-    const std::lock_guard lock(importMutex());
     const ImportLog log;
     scene = importer.ReadFile(source, 0);
     repair = log.repairMessage();
   }
   if (scene == nullptr) {
-    throw InputError(source + ": cannot read the mesh: " + oneLine(importer.GetErrorString()));
+    const std::string why = oneLine(importer.GetErrorString());
+    // assimp catches the std::bad_alloc of the memory budget (limitMemory) and keeps its what().
+    if (why.find("bad_alloc") != std::string::npos) throw InputError(outOfMemory(source));
+    throw InputError(source + ": cannot read the mesh: " + why);
   }
   if (!repair.empty()) {
     throw InputError(source + ": broken geometry: " + repair);
@@ -216,6 +226,195 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   }
   if (out.parts.empty()) throw InputError(source + ": the file holds no triangles");
   return out;
+}
+
+// --- The child's answer, through a pipe: 'E' and an error line, or 'M' and the mesh. ---
+
+template <class T>
+void put(std::string& out, const T& value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
+void putString(std::string& out, const std::string& text) {
+  put<std::uint64_t>(out, text.size());
+  out += text;
+}
+
+std::string encode(const LoadedMesh& mesh) {
+  std::string out = "M";
+  put<std::uint64_t>(out, mesh.ignored_points);
+  put<std::uint64_t>(out, mesh.ignored_lines);
+  put<std::uint64_t>(out, mesh.parts.size());
+  for (const MeshPart& part : mesh.parts) {
+    putString(out, part.node);
+    putString(out, part.mesh);
+    put<std::uint64_t>(out, part.triangles);
+    put<std::uint64_t>(out, part.vertices.size());
+    for (const Vec3& v : part.vertices) out.append(reinterpret_cast<const char*>(v.data()), 24);
+  }
+  return out;
+}
+
+/// Reads what encode wrote. The child is this code, so a short answer is a bug, not input.
+class AnswerReader {
+ public:
+  explicit AnswerReader(const std::string& bytes) : bytes_(bytes) {}
+
+  template <class T>
+  T get() {
+    T value;
+    std::memcpy(&value, take(sizeof value), sizeof value);
+    return value;
+  }
+  std::string getString() {
+    const auto size = static_cast<std::size_t>(get<std::uint64_t>());
+    return std::string(take(size), size);
+  }
+  const char* take(std::size_t size) {
+    if (size > bytes_.size() - at_)
+      throw std::logic_error("loadMesh: the reader's answer is short");
+    const char* at = bytes_.data() + at_;
+    at_ += size;
+    return at;
+  }
+
+ private:
+  const std::string& bytes_;
+  std::size_t at_ = 1;  // after the 'M'
+};
+
+LoadedMesh decode(const std::string& answer, const std::string& source) {
+  AnswerReader in(answer);
+  LoadedMesh mesh;
+  mesh.source = source;
+  mesh.ignored_points = in.get<std::uint64_t>();
+  mesh.ignored_lines = in.get<std::uint64_t>();
+  mesh.parts.resize(in.get<std::uint64_t>());
+  for (MeshPart& part : mesh.parts) {
+    part.node = in.getString();
+    part.mesh = in.getString();
+    part.triangles = in.get<std::uint64_t>();
+    part.vertices.resize(in.get<std::uint64_t>());
+    for (Vec3& v : part.vertices) std::memcpy(v.data(), in.take(24), 24);
+  }
+  return mesh;
+}
+
+void writeAll(int fd, const std::string& bytes) {
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t written = write(fd, bytes.data() + done, bytes.size() - done);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) return;  // the parent sees a short answer
+    done += static_cast<std::size_t>(written);
+  }
+}
+
+std::string readAll(int fd) {
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = read(fd, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return bytes;
+    bytes.append(buffer, static_cast<std::size_t>(got));
+  }
+}
+
+/// Sets the child's RLIMIT_AS to its current size plus the budget. Not under AddressSanitizer,
+/// whose shadow memory is terabytes of address space.
+void limitMemory(const std::filesystem::path& file) {
+#ifndef SSCH_UNDER_ASAN
+  std::error_code error;
+  const std::uint64_t size = std::filesystem::file_size(file, error);
+  unsigned long pages = 0;
+  if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(statm, "%lu", &pages) != 1) pages = 0;
+    std::fclose(statm);
+  }
+  const std::uint64_t inherited = std::uint64_t{pages} * static_cast<std::uint64_t>(getpagesize());
+  rlimit limit{};
+  if (error || pages == 0 || getrlimit(RLIMIT_AS, &limit) != 0) return;
+  const std::uint64_t wanted = inherited + kMemoryBase + kMemoryPerFileByte * size;
+  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur <= wanted) return;
+  limit.rlim_cur = static_cast<rlim_t>(wanted);
+  setrlimit(RLIMIT_AS, &limit);
+#else
+  (void)file;
+#endif
+}
+
+/// The child: reads the file and answers; never returns.
+[[noreturn]] void readInChild(const std::filesystem::path& file, const std::string& source,
+                              const LoadOptions& options, int answer_fd) {
+#ifndef SSCH_UNDER_ASAN
+  // assimp prints its failed assertions before it aborts; the parent reports them in one line.
+  // (Under the sanitizers their reports stay visible.)
+  const int null = open("/dev/null", O_WRONLY);
+  if (null >= 0) dup2(null, STDERR_FILENO);
+#endif
+  limitMemory(file);
+  std::string answer;
+  try {
+    answer = encode(readMesh(source, options));
+  } catch (const InputError& e) {
+    answer = std::string("E") + e.what();
+  } catch (const std::bad_alloc&) {
+    answer = "E" + outOfMemory(source);
+  } catch (const std::exception& e) {
+    answer = "E" + source + ": cannot read the mesh: " + e.what();
+  }
+  writeAll(answer_fd, answer);
+  _exit(0);
+}
+
+}  // namespace
+
+std::vector<Vec3> LoadedMesh::vertices() const {
+  std::vector<Vec3> all;
+  for (const MeshPart& part : parts)
+    all.insert(all.end(), part.vertices.begin(), part.vertices.end());
+  return all;
+}
+
+std::size_t LoadedMesh::triangles() const {
+  std::size_t count = 0;
+  for (const MeshPart& part : parts) count += part.triangles;
+  return count;
+}
+
+LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
+  const std::string source = file.string();
+  checkReadable(file, source);
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw std::system_error(errno, std::generic_category(), "pipe");
+  const pid_t child = fork();
+  if (child < 0) {
+    const int fork_error = errno;
+    close(pipe_fds[0]);
+    close(pipe_fds[1]);
+    throw std::system_error(fork_error, std::generic_category(), "fork");
+  }
+  if (child == 0) {
+    close(pipe_fds[0]);
+    readInChild(file, source, options, pipe_fds[1]);
+  }
+  close(pipe_fds[1]);
+  const std::string answer = readAll(pipe_fds[0]);
+  close(pipe_fds[0]);
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) throw std::system_error(errno, std::generic_category(), "waitpid");
+  }
+  if (WIFSIGNALED(status)) {
+    throw InputError(source + ": assimp crashed reading the file (" + strsignal(WTERMSIG(status)) +
+                     ")");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || answer.empty()) {
+    throw InputError(source + ": the mesh reader stopped with exit code " +
+                     std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+  }
+  if (answer[0] == 'E') throw InputError(oneLine(answer.substr(1)));
+  return decode(answer, source);
 }
 
 std::string ignoredPrimitivesWarning(const LoadedMesh& mesh) {

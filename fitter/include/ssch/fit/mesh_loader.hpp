@@ -19,7 +19,12 @@
 // The input is untrusted: every failure is an InputError whose one-line message starts with the
 // file name. That includes geometry that assimp repairs and only logs (an OFF face index past the
 // last vertex, an OFF file shorter than its header, glTF faces with an index out of range): see
-// ImportLog in mesh_loader.cpp.
+// ImportLog in mesh_loader.cpp. assimp itself is not safe on hostile files (measured on 5.2: random
+// byte edits of a small 3MF make its zip reader abort on an assertion, of an OFF file crash it),
+// and a header may declare billions of vertices. So assimp runs in a child process (fork) with a
+// memory budget of 1 GiB + 256 bytes per byte of the file; a child that dies or runs out of it is
+// an InputError. The parent takes the vertices back through a pipe. Fork from a program that runs
+// other threads only where that is safe (ssch-fit loads every mesh before it starts threads).
 #pragma once
 
 #include <cstddef>
