@@ -19,6 +19,7 @@
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "support/scratch_dir.hpp"
+#include "test_random.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -314,9 +315,10 @@ TEST_F(FitLoader, Reads3mfWithItsBuildTransformAndWithoutItsUnit) {
     EXPECT_TRUE(contains(mesh.vertices(), p, 0.0)) << p.transpose();
 }
 
-void expectOneLineError(const fs::path& file, const std::string& what) {
+void expectOneLineError(const fs::path& file, const std::string& what,
+                        const LoadOptions& options = {}) {
   try {
-    const LoadedMesh mesh = loadMesh(file);
+    const LoadedMesh mesh = loadMesh(file, options);
     (void)prepareBody(mesh.vertices(), file.string());
     FAIL() << file << ": no error";
   } catch (const InputError& e) {
@@ -362,9 +364,9 @@ TEST_F(FitLoader, GeometryThatAssimpRepairsIsAnError) {
                      "broken geometry: Some faces had out-of-range");
 }
 
-// assimp 5.2 aborts on its own assertions and crashes on some hostile files; loadMesh reads in a
-// child process, so each of those is an error line, not the end of the program.
-TEST_F(FitLoader, AReaderThatCrashesIsAnError) {
+// assimp 5.2 aborts on its own assertions, crashes or loops forever on some hostile files;
+// loadMesh reads in a child process, so each of those is an error line, not the end of the program.
+TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
   // A 3MF whose model part no longer matches its CRC: assimp's zip reader asserts (SIGABRT).
   std::string corrupted = tetra3mf();
   corrupted[corrupted.find("x=\"1\"") + 3] = '2';
@@ -379,6 +381,14 @@ TEST_F(FitLoader, AReaderThatCrashesIsAnError) {
                                                    "1777 0 1\n1 1 1")),
                      "assimp crashed reading the file (Segmentation fault)");
 #endif
+  // Found the same way: a PLY header cut short after a broken property line makes assimp's PLY
+  // reader loop forever.
+  LoadOptions quick;
+  quick.reader_cpu_seconds = 0.2;
+  expectOneLineError(write("loop.ply",
+                           "ply\nformat ascii 1.0\nelement vertex 4\n"
+                           "propert5y flproperty float y\nproperty float z\nele"),
+                     "assimp did not finish reading the file within 0.2 s of CPU", quick);
 }
 
 // A header may declare far more elements than its file holds: the reader's memory budget
@@ -392,6 +402,66 @@ TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {
   rusage usage{};
   ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
   EXPECT_LT(usage.ru_maxrss, 1536L * 1024) << "KiB, the largest child";
+}
+
+// Seeded random byte edits (overwrite, delete, insert, truncate) of small valid files of six
+// formats: every one gives a mesh or a one-line InputError naming the file, and never a reader
+// that stopped with an exit code (a sanitizer report in the child). Measured before the child
+// process: 16 of 3000 such edits killed the program (15 3MF aborts, 1 OFF crash).
+TEST_F(FitLoader, RandomByteEditsNeverCrashTheCaller) {
+  const std::vector<std::pair<std::string, std::string>> seeds = {
+      {"off", kCubeOff},
+      {"glb", tetraGlb()},
+      {"3mf", tetra3mf()},
+      {"obj", kTetraObj},
+      {"stl", binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 1, 0, 0, 0, 1}})},
+      {"ply",
+       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+       "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3\n"}};
+  LoadOptions quick;  // some edits make assimp loop forever
+  quick.reader_cpu_seconds = 0.2;
+  test::Random random(2026);
+  int meshes = 0;
+  int errors = 0;
+  int crashes = 0;
+  int hangs = 0;
+  for (int k = 0; k < 600; ++k) {
+    const auto& [extension, valid] = seeds[static_cast<std::size_t>(k) % seeds.size()];
+    std::string bytes = valid;
+    for (int edit = random.integer(1, 8); edit > 0 && !bytes.empty(); --edit) {
+      const auto at =
+          static_cast<std::size_t>(random.integer(0, static_cast<int>(bytes.size()) - 1));
+      switch (random.integer(0, 3)) {
+        case 0:
+          bytes[at] = static_cast<char>(random.integer(0, 255));
+          break;
+        case 1:
+          bytes.erase(at, static_cast<std::size_t>(random.integer(1, 16)));
+          break;
+        case 2:
+          bytes.insert(at, 1, "0123456789 -.\n"[random.integer(0, 13)]);
+          break;
+        default:
+          bytes.resize(at);
+      }
+    }
+    const fs::path file = write("edit" + std::to_string(k) + "." + extension, bytes);
+    try {
+      (void)loadMesh(file, quick);
+      ++meshes;
+    } catch (const InputError& e) {
+      ++errors;
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind(file.string(), 0), 0u) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      EXPECT_EQ(message.find("stopped with exit code"), std::string::npos) << message;
+      crashes += message.find("assimp crashed") != std::string::npos;
+      hangs += message.find("did not finish") != std::string::npos;
+    }
+  }
+  std::printf("600 edited files: %d meshes, %d one-line errors (%d crashes, %d hangs of assimp)\n",
+              meshes, errors, crashes, hangs);
 }
 
 // loadMesh uses the application's assimp logger if there is one and leaves none behind if not.

@@ -4,6 +4,7 @@
 #include <assimp/scene.h>
 #include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include <assimp/LogStream.hpp>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -343,6 +345,23 @@ void limitMemory(const std::filesystem::path& file) {
 #endif
 }
 
+/// The CPU budget: LoadOptions::reader_cpu_seconds + 1 s per MiB of the file.
+double cpuBudgetSeconds(const std::filesystem::path& file, const LoadOptions& options) {
+  std::error_code error;
+  const std::uint64_t size = std::filesystem::file_size(file, error);
+  return options.reader_cpu_seconds + (error ? 0.0 : static_cast<double>(size >> 20));
+}
+
+/// Past the budget the kernel stops the child with SIGPROF (ITIMER_PROF counts the process's user
+/// and system time, in microseconds, where RLIMIT_CPU counts whole seconds).
+void limitCpu(const std::filesystem::path& file, const LoadOptions& options) {
+  const double budget = std::max(cpuBudgetSeconds(file, options), 1e-3);
+  itimerval timer{};
+  timer.it_value.tv_sec = static_cast<time_t>(budget);
+  timer.it_value.tv_usec = static_cast<suseconds_t>((budget - std::floor(budget)) * 1e6);
+  setitimer(ITIMER_PROF, &timer, nullptr);
+}
+
 /// The child: reads the file and answers; never returns.
 [[noreturn]] void readInChild(const std::filesystem::path& file, const std::string& source,
                               const LoadOptions& options, int answer_fd) {
@@ -353,6 +372,9 @@ void limitMemory(const std::filesystem::path& file) {
   if (null >= 0) dup2(null, STDERR_FILENO);
 #endif
   limitMemory(file);
+  limitCpu(file, options);
+  const rlimit no_core{0, 0};  // a crash of the reader is an error line, not a core file
+  setrlimit(RLIMIT_CORE, &no_core);
   std::string answer;
   try {
     answer = encode(readMesh(source, options));
@@ -404,6 +426,12 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   int status = 0;
   while (waitpid(child, &status, 0) < 0) {
     if (errno != EINTR) throw std::system_error(errno, std::generic_category(), "waitpid");
+  }
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGPROF) {
+    char budget[32];
+    std::snprintf(budget, sizeof budget, "%g", cpuBudgetSeconds(file, options));
+    throw InputError(source + ": assimp did not finish reading the file within " + budget +
+                     " s of CPU");
   }
   if (WIFSIGNALED(status)) {
     throw InputError(source + ": assimp crashed reading the file (" + strsignal(WTERMSIG(status)) +

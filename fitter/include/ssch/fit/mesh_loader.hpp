@@ -19,12 +19,13 @@
 // The input is untrusted: every failure is an InputError whose one-line message starts with the
 // file name. That includes geometry that assimp repairs and only logs (an OFF face index past the
 // last vertex, an OFF file shorter than its header, glTF faces with an index out of range): see
-// ImportLog in mesh_loader.cpp. assimp itself is not safe on hostile files (measured on 5.2: random
-// byte edits of a small 3MF make its zip reader abort on an assertion, of an OFF file crash it),
-// and a header may declare billions of vertices. So assimp runs in a child process (fork) with a
-// memory budget of 1 GiB + 256 bytes per byte of the file; a child that dies or runs out of it is
-// an InputError. The parent takes the vertices back through a pipe. Fork from a program that runs
-// other threads only where that is safe (ssch-fit loads every mesh before it starts threads).
+// ImportLog in mesh_loader.cpp. assimp itself is not safe on hostile files: measured on 5.2, random
+// byte edits of small files make it abort on its own assertions (3MF's zip reader), crash (OFF)
+// or loop forever (PLY), and a header may declare billions of vertices. So assimp runs in a child
+// process (fork) with a memory budget of 1 GiB + 256 bytes per byte of the file and a CPU budget
+// (LoadOptions::reader_cpu_seconds); a child that dies or runs out of either is an InputError. The
+// parent takes the vertices back through a pipe. Fork from a program that runs other threads only
+// where that is safe (ssch-fit loads every mesh before it starts threads).
 #pragma once
 
 #include <cstddef>
@@ -39,6 +40,9 @@ namespace ssch::fit {
 struct LoadOptions {
   /// Apply the rotation assimp puts into a Collada root transform for <up_axis> Z_UP / X_UP.
   bool collada_up_axis = false;
+  /// The reader's CPU budget in seconds, on top of 1 s per MiB of the file (assimp loops forever
+  /// on some broken files).
+  double reader_cpu_seconds = 60.0;
 };
 
 /// The vertices of one mesh instance: one aiMesh referenced by one node.
