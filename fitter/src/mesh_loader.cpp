@@ -408,7 +408,9 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   const std::string source = file.string();
   checkReadable(file, source);
   int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) throw std::system_error(errno, std::generic_category(), "pipe");
+  // Close-on-exec: no program another thread starts meanwhile inherits the pipe.
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0)
+    throw std::system_error(errno, std::generic_category(), "pipe");
   const pid_t child = fork();
   if (child < 0) {
     const int fork_error = errno;
