@@ -392,7 +392,7 @@ TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
 }
 
 // A header may declare far more elements than its file holds: the reader's memory budget
-// (mesh_loader.cpp, limitMemory) stops it. Before it, this 45-byte file took 3.5 GB and 14 s.
+// (mesh_loader.cpp, limitMemory) stops it. Before it, this 44-byte file took 3.5 GB and 14 s.
 TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {
 #ifdef __SANITIZE_ADDRESS__
   GTEST_SKIP() << "no memory budget under AddressSanitizer (its shadow memory is terabytes)";

@@ -162,9 +162,10 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
 }
 
 /// The child's address-space budget on top of what it inherits: a small file cannot make the
-/// reader allocate gigabytes (measured: a 60-byte OFF header declaring 3e8 vertices took 3.5 GB
-/// and 14 s, a PLY header as much and over 120 s). assimp needs about 2 x a binary STL's size;
-/// compressed glTF and 3MF expand by up to some 20 x.
+/// reader allocate gigabytes (measured: a 44-byte OFF file declaring 3e8 vertices took 3.5 GB
+/// and 14 s, a PLY header as much and over 120 s). Measured peak RSS of the child: 231 MB for a
+/// 50 MB binary STL of 1e6 triangles (4.6 x), 21 MB for baxter's 2.7 MB torso DAE; the wide margin
+/// is for compressed formats (glTF with Draco, 3MF's ZIP), which expand more.
 constexpr std::uint64_t kMemoryBase = std::uint64_t{1} << 30;
 constexpr std::uint64_t kMemoryPerFileByte = 256;
 
