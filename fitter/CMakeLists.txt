@@ -14,6 +14,7 @@ target_include_directories(ssch_lpsolve SYSTEM INTERFACE ${LPSOLVE_INCLUDE_DIR})
 target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})
 
 add_library(ssch_fit
+  src/child_process.cpp
   src/mesh_loader.cpp
   src/hull_points.cpp
   src/radius.cpp

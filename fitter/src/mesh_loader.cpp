@@ -2,11 +2,6 @@
 
 #include <assimp/config.h>
 #include <assimp/scene.h>
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/time.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -14,9 +9,7 @@
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/LogStream.hpp>
-#include <cerrno>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -25,13 +18,7 @@
 #include <system_error>
 #include <utility>
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SSCH_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SSCH_UNDER_ASAN 1
-#endif
-#endif
+#include "ssch/fit/child_process.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -161,11 +148,11 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
   if (part.triangles > 0) out.parts.push_back(std::move(part));
 }
 
-/// The child's address-space budget on top of what it inherits: a small file cannot make the
-/// reader allocate gigabytes (measured: a 44-byte OFF file declaring 3e8 vertices took 3.5 GB
-/// and 14 s, a PLY header as much and over 120 s). Measured peak RSS of the child: 231 MB for a
-/// 50 MB binary STL of 1e6 triangles (4.6 x), 21 MB for baxter's 2.7 MB torso DAE; the wide margin
-/// is for compressed formats (glTF with Draco, 3MF's ZIP), which expand more.
+/// The reader's address-space budget (child_process.hpp) on top of what it inherits: a small file
+/// cannot make the reader allocate gigabytes (measured: a 44-byte OFF file declaring 3e8 vertices
+/// took 3.5 GB and 14 s, a PLY header as much and over 120 s). Measured peak RSS of the child: 231
+/// MB for a 50 MB binary STL of 1e6 triangles (4.6 x), 21 MB for baxter's 2.7 MB torso DAE; the
+/// wide margin is for compressed formats (glTF with Draco, 3MF's ZIP), which expand more.
 constexpr std::uint64_t kMemoryBase = std::uint64_t{1} << 30;
 constexpr std::uint64_t kMemoryPerFileByte = 256;
 
@@ -191,7 +178,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   }
   if (scene == nullptr) {
     const std::string why = oneLine(importer.GetErrorString());
-    // assimp catches the std::bad_alloc of the memory budget (limitMemory) and keeps its what().
+    // assimp catches the std::bad_alloc of the memory budget (loadMesh) and keeps its what().
     if (why.find("bad_alloc") != std::string::npos) throw InputError(outOfMemory(source));
     throw InputError(source + ": cannot read the mesh: " + why);
   }
@@ -303,91 +290,22 @@ LoadedMesh decode(const std::string& answer, const std::string& source) {
   return mesh;
 }
 
-void writeAll(int fd, const std::string& bytes) {
-  for (std::size_t done = 0; done < bytes.size();) {
-    const ssize_t written = write(fd, bytes.data() + done, bytes.size() - done);
-    if (written < 0 && errno == EINTR) continue;
-    if (written <= 0) return;  // the parent sees a short answer
-    done += static_cast<std::size_t>(written);
-  }
-}
-
-std::string readAll(int fd) {
-  std::string bytes;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t got = read(fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return bytes;
-    bytes.append(buffer, static_cast<std::size_t>(got));
-  }
-}
-
-/// Sets the child's RLIMIT_AS to its current size plus the budget. Not under AddressSanitizer,
-/// whose shadow memory is terabytes of address space.
-void limitMemory(const std::filesystem::path& file) {
-#ifndef SSCH_UNDER_ASAN
-  std::error_code error;
-  const std::uint64_t size = std::filesystem::file_size(file, error);
-  unsigned long pages = 0;
-  if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
-    if (std::fscanf(statm, "%lu", &pages) != 1) pages = 0;
-    std::fclose(statm);
-  }
-  const std::uint64_t inherited = std::uint64_t{pages} * static_cast<std::uint64_t>(getpagesize());
-  rlimit limit{};
-  if (error || pages == 0 || getrlimit(RLIMIT_AS, &limit) != 0) return;
-  const std::uint64_t wanted = inherited + kMemoryBase + kMemoryPerFileByte * size;
-  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur <= wanted) return;
-  limit.rlim_cur = static_cast<rlim_t>(wanted);
-  setrlimit(RLIMIT_AS, &limit);
-#else
-  (void)file;
-#endif
-}
-
 /// The CPU budget: LoadOptions::reader_cpu_seconds + 1 s per MiB of the file.
-double cpuBudgetSeconds(const std::filesystem::path& file, const LoadOptions& options) {
-  std::error_code error;
-  const std::uint64_t size = std::filesystem::file_size(file, error);
-  return options.reader_cpu_seconds + (error ? 0.0 : static_cast<double>(size >> 20));
+double cpuBudgetSeconds(std::uint64_t file_size, const LoadOptions& options) {
+  return options.reader_cpu_seconds + static_cast<double>(file_size >> 20);
 }
 
-/// Past the budget the kernel stops the child with SIGPROF (ITIMER_PROF counts the process's user
-/// and system time, in microseconds, where RLIMIT_CPU counts whole seconds).
-void limitCpu(const std::filesystem::path& file, const LoadOptions& options) {
-  const double budget = std::max(cpuBudgetSeconds(file, options), 1e-3);
-  itimerval timer{};
-  timer.it_value.tv_sec = static_cast<time_t>(budget);
-  timer.it_value.tv_usec = static_cast<suseconds_t>((budget - std::floor(budget)) * 1e6);
-  setitimer(ITIMER_PROF, &timer, nullptr);
-}
-
-/// The child: reads the file and answers; never returns.
-[[noreturn]] void readInChild(const std::filesystem::path& file, const std::string& source,
-                              const LoadOptions& options, int answer_fd) {
-#ifndef SSCH_UNDER_ASAN
-  // assimp prints its failed assertions before it aborts; the parent reports them in one line.
-  // (Under the sanitizers their reports stay visible.)
-  const int null = open("/dev/null", O_WRONLY);
-  if (null >= 0) dup2(null, STDERR_FILENO);
-#endif
-  limitMemory(file);
-  limitCpu(file, options);
-  const rlimit no_core{0, 0};  // a crash of the reader is an error line, not a core file
-  setrlimit(RLIMIT_CORE, &no_core);
-  std::string answer;
+/// What the child answers: 'M' and the mesh, or 'E' and the error line.
+std::string readAndEncode(const std::string& source, const LoadOptions& options) {
   try {
-    answer = encode(readMesh(source, options));
+    return encode(readMesh(source, options));
   } catch (const InputError& e) {
-    answer = std::string("E") + e.what();
+    return std::string("E") + e.what();
   } catch (const std::bad_alloc&) {
-    answer = "E" + outOfMemory(source);
+    return "E" + outOfMemory(source);
   } catch (const std::exception& e) {
-    answer = "E" + source + ": cannot read the mesh: " + e.what();
+    return "E" + source + ": cannot read the mesh: " + e.what();
   }
-  writeAll(answer_fd, answer);
-  _exit(0);
 }
 
 }  // namespace
@@ -408,44 +326,31 @@ std::size_t LoadedMesh::triangles() const {
 LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
   const std::string source = file.string();
   checkReadable(file, source);
-  int pipe_fds[2];
-  // Close-on-exec: no program another thread starts meanwhile inherits the pipe.
-  if (pipe2(pipe_fds, O_CLOEXEC) != 0)
-    throw std::system_error(errno, std::generic_category(), "pipe");
-  const pid_t child = fork();
-  if (child < 0) {
-    const int fork_error = errno;
-    close(pipe_fds[0]);
-    close(pipe_fds[1]);
-    throw std::system_error(fork_error, std::generic_category(), "fork");
+  std::error_code error;
+  const std::uint64_t size = std::filesystem::file_size(file, error);
+  ChildBudget budget;
+  budget.memory_bytes = kMemoryBase + kMemoryPerFileByte * (error ? 0 : size);
+  budget.cpu_seconds = cpuBudgetSeconds(error ? 0 : size, options);
+  const ChildOutcome outcome = runInChild([&] { return readAndEncode(source, options); }, budget);
+  switch (outcome.end) {
+    case ChildOutcome::End::kAnswered:
+      break;
+    case ChildOutcome::End::kCpuBudget: {
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, "%g", budget.cpu_seconds);
+      throw InputError(source + ": assimp did not finish reading the file within " + seconds +
+                       " s of CPU");
+    }
+    case ChildOutcome::End::kSignal:
+      throw InputError(source + ": assimp crashed reading the file (" + strsignal(outcome.signal) +
+                       ")");
+    case ChildOutcome::End::kExitCode:
+      throw InputError(source + ": the mesh reader stopped with exit code " +
+                       std::to_string(outcome.exit_code));
   }
-  if (child == 0) {
-    close(pipe_fds[0]);
-    readInChild(file, source, options, pipe_fds[1]);
-  }
-  close(pipe_fds[1]);
-  const std::string answer = readAll(pipe_fds[0]);
-  close(pipe_fds[0]);
-  int status = 0;
-  while (waitpid(child, &status, 0) < 0) {
-    if (errno != EINTR) throw std::system_error(errno, std::generic_category(), "waitpid");
-  }
-  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGPROF) {
-    char budget[32];
-    std::snprintf(budget, sizeof budget, "%g", cpuBudgetSeconds(file, options));
-    throw InputError(source + ": assimp did not finish reading the file within " + budget +
-                     " s of CPU");
-  }
-  if (WIFSIGNALED(status)) {
-    throw InputError(source + ": assimp crashed reading the file (" + strsignal(WTERMSIG(status)) +
-                     ")");
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || answer.empty()) {
-    throw InputError(source + ": the mesh reader stopped with exit code " +
-                     std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-  }
-  if (answer[0] == 'E') throw InputError(oneLine(answer.substr(1)));
-  return decode(answer, source);
+  if (outcome.answer.empty()) throw InputError(source + ": the mesh reader gave no answer");
+  if (outcome.answer[0] == 'E') throw InputError(oneLine(outcome.answer.substr(1)));
+  return decode(outcome.answer, source);
 }
 
 std::string ignoredPrimitivesWarning(const LoadedMesh& mesh) {

@@ -22,10 +22,9 @@
 // ImportLog in mesh_loader.cpp. assimp itself is not safe on hostile files: measured on 5.2, random
 // byte edits of small files make it abort on its own assertions (3MF's zip reader), crash (OFF)
 // or loop forever (PLY), and a header may declare billions of vertices. So assimp runs in a child
-// process (fork) with a memory budget of 1 GiB + 256 bytes per byte of the file and a CPU budget
-// (LoadOptions::reader_cpu_seconds); a child that dies or runs out of either is an InputError. The
-// parent takes the vertices back through a pipe. Fork from a program that runs other threads only
-// where that is safe (ssch-fit loads every mesh before it starts threads).
+// process (child_process.hpp) with a memory budget of 1 GiB + 256 bytes per byte of the file and a
+// CPU budget (LoadOptions::reader_cpu_seconds); a child that dies or runs out of either is an
+// InputError, and the parent takes the vertices back through a pipe.
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,54 @@
+// Running untrusted work in a child process, with memory and CPU budgets. ssch-fit reads every
+// mesh this way: assimp aborts, crashes or loops forever on some hostile files, and a header may
+// declare billions of vertices (mesh_loader.hpp).
+//
+// runInChild forks. The child runs `work` and sends the bytes it returns through a close-on-exec
+// pipe. It then ends with _exit(0), so no atexit handler or stdio buffer of the parent runs twice.
+// The parent reads until the pipe closes, reaps the child and reports how it ended. The child:
+//  - has RLIMIT_AS = the address space it inherits + ChildBudget::memory_bytes, so an allocation
+//    past the budget throws std::bad_alloc in `work`. This is not applied under AddressSanitizer,
+//    whose shadow memory takes terabytes of address space (childMemoryBudgetApplies);
+//  - is stopped by SIGPROF after ChildBudget::cpu_seconds of user and system time (ITIMER_PROF
+//    counts microseconds, where RLIMIT_CPU counts whole seconds; a loop burns CPU);
+//  - writes no core file;
+//  - sends its stderr to /dev/null, because assimp prints its failed assertion before it aborts
+//    and the caller reports that in one line. Under AddressSanitizer stderr is kept, so that the
+//    sanitizer's own reports stay visible.
+//
+// fork copies only the calling thread. In a program that runs other threads, `work` must not need
+// a lock that one of them may hold (ssch-fit reads every mesh before it starts threads).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace ssch::fit {
+
+struct ChildBudget {
+  std::uint64_t memory_bytes = 0;  ///< address space beyond what the child inherits; 0: no limit
+  double cpu_seconds = 0.0;        ///< user + system time; 0: no limit
+};
+
+struct ChildOutcome {
+  enum class End {
+    kAnswered,   ///< `work` returned; `answer` holds its bytes
+    kSignal,     ///< the child died of `signal` (SIGSEGV, SIGABRT, ...)
+    kCpuBudget,  ///< the CPU budget ran out
+    kExitCode,   ///< the child exited with `exit_code` without answering: an exception escaped
+                 ///< `work` (exit code 2), or a sanitizer report (AddressSanitizer's is 1)
+  };
+  End end = End::kAnswered;
+  std::string answer;
+  int signal = 0;
+  int exit_code = 0;
+};
+
+/// Runs `work` in a child process with `budget` (see above). Throws std::system_error if the pipe
+/// or the child cannot be made.
+ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBudget& budget);
+
+/// Whether ChildBudget::memory_bytes is applied in this build (not under AddressSanitizer).
+bool childMemoryBudgetApplies();
+
+}  // namespace ssch::fit

@@ -1,0 +1,110 @@
+// Tests of runInChild (child_process.hpp): the answer's bytes come back whole; a child that
+// aborts, loops, throws or allocates past its budget is reported, never the caller's end; and the
+// child's stderr is silenced.
+#include "ssch/fit/child_process.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ssch::fit {
+namespace {
+
+TEST(ChildProcess, AnswersComeBackByteForByte) {
+  std::string bytes(3 << 20, '\0');  // larger than a pipe's buffer, with every byte value
+  for (std::size_t k = 0; k < bytes.size(); ++k) bytes[k] = static_cast<char>(k * 7919 % 256);
+  const ChildOutcome outcome = runInChild([&] { return bytes; }, {});
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kAnswered);
+  EXPECT_EQ(outcome.answer, bytes);
+  EXPECT_EQ(runInChild([] { return std::string(); }, {}).end, ChildOutcome::End::kAnswered);
+}
+
+TEST(ChildProcess, AnAbortIsReportedAsItsSignal) {
+  const ChildOutcome outcome = runInChild([]() -> std::string { std::abort(); }, {});
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kSignal);
+  EXPECT_EQ(outcome.signal, SIGABRT);
+  EXPECT_TRUE(outcome.answer.empty());
+}
+
+TEST(ChildProcess, AnEndlessLoopIsStoppedByTheCpuBudget) {
+  ChildBudget budget;
+  budget.cpu_seconds = 0.1;
+  const auto start = std::chrono::steady_clock::now();
+  const ChildOutcome outcome = runInChild(
+      []() -> std::string {
+        volatile unsigned long turns = 0;
+        for (;;) turns = turns + 1;  // volatile: the loop is not optimised away
+      },
+      budget);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kCpuBudget);
+  EXPECT_LT(seconds, 30.0);  // 0.1 s of CPU; the wall time allows for a loaded machine
+}
+
+TEST(ChildProcess, AnEscapedExceptionIsAnExitCode) {
+  const ChildOutcome outcome =
+      runInChild([]() -> std::string { throw std::runtime_error("escaped"); }, {});
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kExitCode);
+  EXPECT_EQ(outcome.exit_code, 2);
+}
+
+TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {
+  if (!childMemoryBudgetApplies()) GTEST_SKIP() << "no memory budget under AddressSanitizer";
+  ChildBudget budget;
+  budget.memory_bytes = std::uint64_t{256} << 20;
+  const ChildOutcome outcome = runInChild(
+      [] {
+        try {
+          std::vector<char> big(std::size_t{2} << 30, 1);  // 2 GiB
+          return std::string("allocated ") + big[12345];
+        } catch (const std::bad_alloc&) {
+          return std::string("bad_alloc");
+        }
+      },
+      budget);
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kAnswered);
+  EXPECT_EQ(outcome.answer, "bad_alloc");
+  // Within the budget an allocation succeeds.
+  const ChildOutcome within = runInChild(
+      [] {
+        std::vector<char> buffer(std::size_t{64} << 20, 1);  // 64 MiB
+        return std::string(1, buffer[12345]);
+      },
+      budget);
+  EXPECT_EQ(within.answer, std::string(1, '\1'));
+}
+
+TEST(ChildProcess, TheChildsStderrIsSilencedOutsideTheSanitizers) {
+  if (!childMemoryBudgetApplies()) GTEST_SKIP() << "stderr is kept under AddressSanitizer";
+  int capture[2];
+  ASSERT_EQ(pipe(capture), 0);
+  const int saved = dup(STDERR_FILENO);
+  dup2(capture[1], STDERR_FILENO);
+  const ChildOutcome outcome = runInChild(
+      [] {
+        std::fputs("a line assimp would print\n", stderr);
+        return std::string("done");
+      },
+      {});
+  dup2(saved, STDERR_FILENO);
+  close(saved);
+  close(capture[1]);
+  char buffer[64];
+  const ssize_t got = read(capture[0], buffer, sizeof buffer);
+  close(capture[0]);
+  EXPECT_EQ(outcome.answer, "done");
+  EXPECT_EQ(got, 0) << "the child wrote to the caller's stderr";
+}
+
+}  // namespace
+}  // namespace ssch::fit
