@@ -22,8 +22,8 @@
 // docs/fit-benchmark.md): squared constraints reached it from 1 of 40 starts, a lower bound on r
 // lowered in stages from 1 of 16, 4 hops from 2 of 32; the hops also try other basins.
 //
-// Every COBYLA run happens in a forked child killed after --run-timeout seconds: NLopt's COBYLA
-// hung on the 50-gon at H = 3, n = 8 (cobylaWithTimeout); a row counts such runs.
+// Every COBYLA run happens in a child process stopped after --run-timeout CPU seconds: NLopt's
+// COBYLA hung on the 50-gon at H = 3, n = 8 (cobylaWithTimeout); a row counts such runs.
 //
 // `--links` runs the same comparison on links of the real robots instead (their hull vertices,
 // with core's hull volume), e.g. the links next to the fitter's median at n = 4.
@@ -45,17 +45,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include "fit_support/robot_bodies.hpp"
+#include "ssch/fit/child_process.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/point_distance.hpp"
@@ -106,7 +103,7 @@ struct SearchOptions {
   std::uint64_t seed = 1;
   int max_evaluations = 0;    ///< per COBYLA run
   int hops = 0;               ///< per start: relocate a random point, search again, keep if smaller
-  double run_timeout = 60.0;  ///< seconds per COBYLA run before it counts as hung
+  double run_timeout = 60.0;  ///< CPU seconds per COBYLA run before it counts as hung
 };
 
 struct Candidate {
@@ -125,63 +122,34 @@ struct SearchResult {
   int hung = 0;  ///< COBYLA runs stopped by the timeout (their start point is used instead)
 };
 
-/// Runs COBYLA from x in a forked child and takes its result back through a pipe. NLopt's
+/// Runs COBYLA from x in a child process (fit::runInChild) and takes its result back. NLopt's
 /// COBYLA can loop forever inside its trust-region subproblem (trstlp), where maxeval and
 /// maxtime are not checked (stevengj/nlopt#370, #118; measured here on the 50-gon at H = 3,
-/// n = 8): a child that has not answered within `timeout` seconds is killed and x is left as it
-/// was. Returns false then. The child computes exactly what the parent would, so results do not
+/// n = 8): a child that has used `timeout` seconds of CPU is stopped and x is left as it was.
+/// Returns false then. The child computes exactly what the parent would, so results do not
 /// depend on the timeout unless a run hangs.
 bool cobylaWithTimeout(nlopt::opt& opt, std::vector<double>& x, int& evaluations, double timeout) {
-  int fd[2];
-  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
-  const pid_t child = fork();
-  if (child < 0) throw std::runtime_error("fork failed");
-  if (child == 0) {
-    close(fd[0]);
-    double value = HUGE_VAL;
-    try {
-      opt.optimize(x, value);
-    } catch (const nlopt::roundoff_limited&) {
-      // x holds the best point found; the parent makes it feasible
-    }
-    std::vector<double> message(x);
-    message.push_back(static_cast<double>(evaluations));
-    const char* bytes = reinterpret_cast<const char*>(message.data());
-    std::size_t left = message.size() * sizeof(double);
-    while (left > 0) {
-      const ssize_t written = write(fd[1], bytes, left);
-      if (written <= 0) _exit(1);
-      bytes += written;
-      left -= static_cast<std::size_t>(written);
-    }
-    _exit(0);
-  }
-  close(fd[1]);
+  fit::ChildBudget budget;
+  budget.cpu_seconds = timeout;
+  const fit::ChildOutcome outcome = fit::runInChild(
+      [&] {
+        double value = HUGE_VAL;
+        try {
+          opt.optimize(x, value);
+        } catch (const nlopt::roundoff_limited&) {
+          // x holds the best point found; the parent makes it feasible
+        }
+        std::vector<double> message(x);
+        message.push_back(static_cast<double>(evaluations));
+        return std::string(reinterpret_cast<const char*>(message.data()),
+                           message.size() * sizeof(double));
+      },
+      budget);
+  if (outcome.end != fit::ChildOutcome::End::kAnswered ||
+      outcome.answer.size() != (x.size() + 1) * sizeof(double))
+    return false;
   std::vector<double> message(x.size() + 1);
-  char* bytes = reinterpret_cast<char*>(message.data());
-  std::size_t left = message.size() * sizeof(double);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
-  bool complete = true;
-  while (left > 0) {
-    const double remaining =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    pollfd wait{fd[0], POLLIN, 0};
-    if (remaining <= 0.0 || poll(&wait, 1, static_cast<int>(remaining * 1000.0) + 1) <= 0) {
-      complete = false;
-      break;
-    }
-    const ssize_t got = read(fd[0], bytes, left);
-    if (got <= 0) {
-      complete = false;
-      break;
-    }
-    bytes += got;
-    left -= static_cast<std::size_t>(got);
-  }
-  close(fd[0]);
-  if (!complete) kill(child, SIGKILL);
-  waitpid(child, nullptr, 0);
-  if (!complete) return false;
+  std::memcpy(message.data(), outcome.answer.data(), outcome.answer.size());
   std::copy(message.begin(), message.end() - 1, x.begin());
   evaluations = static_cast<int>(message.back());
   return true;
@@ -401,7 +369,7 @@ int main(int argc, char** argv) {
                  "per start: moves of one random point to a random place, each searched again")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--run-timeout", options.run_timeout,
-                 "seconds before a COBYLA run counts as hung and is killed (NLopt bug)")
+                 "CPU seconds before a COBYLA run counts as hung and is stopped (NLopt bug)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--sanity-only", sanity_only,
                "only the cube and tetrahedron cases; exit 1 if failed");
