@@ -290,11 +290,6 @@ LoadedMesh decode(const std::string& answer, const std::string& source) {
   return mesh;
 }
 
-/// The CPU budget: LoadOptions::reader_cpu_seconds + 1 s per MiB of the file.
-double cpuBudgetSeconds(std::uint64_t file_size, const LoadOptions& options) {
-  return options.reader_cpu_seconds + static_cast<double>(file_size >> 20);
-}
-
 /// What the child answers: 'M' and the mesh, or 'E' and the error line.
 std::string readAndEncode(const std::string& source, const LoadOptions& options) {
   try {
@@ -328,9 +323,9 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   checkReadable(file, source);
   std::error_code error;
   const std::uint64_t size = std::filesystem::file_size(file, error);
-  ChildBudget budget;
+  ChildBudget budget;  // the memory as kMemoryBase explains; CPU: + 1 s per MiB of the file
   budget.memory_bytes = kMemoryBase + kMemoryPerFileByte * (error ? 0 : size);
-  budget.cpu_seconds = cpuBudgetSeconds(error ? 0 : size, options);
+  budget.cpu_seconds = options.reader_cpu_seconds + static_cast<double>(error ? 0 : size >> 20);
   const ChildOutcome outcome = runInChild([&] { return readAndEncode(source, options); }, budget);
   switch (outcome.end) {
     case ChildOutcome::End::kAnswered:
