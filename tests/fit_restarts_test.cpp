@@ -3,14 +3,18 @@
 // scan), and a fit with more restarts is never larger than one with a multiple of kRestartBlock
 // fewer, on seeded random bodies and on the icub foot whose fit used to grow by 13 % from 1000 to
 // 2000 restarts. The fit stays bit-identical for any thread count with several blocks. Baxter's
-// torso reaches, by the contracted starts, the basin an independent search finds.
+// torso reaches, by the contracted starts, the basin an independent search finds. The progress
+// reports of a fit rise steadily to 1.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fit_support/robot_bodies.hpp"
@@ -152,6 +156,42 @@ TEST(FitRestarts, SeveralBlocksAreBitIdenticalForAnyThreadCount) {
   EXPECT_EQ(one.shape.points(), three.shape.points());
   EXPECT_EQ(one.stats.best_start, three.stats.best_start);
   EXPECT_EQ(one.stats.slp_starts, three.stats.slp_starts);
+}
+
+double processCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+// The progress bar of ssch-fit: a fit's progress never goes back, ends at 1, and no stage of the
+// fit runs long without reporting. Before, the capsule search of the fewer-points start, the
+// contracted picks' ranking and the refinement reported nothing: the longest silence was 30 % of
+// this fit (the capsule search), now it is 0.9 %. Measured in the process's CPU time on one
+// thread, which a loaded machine does not stretch.
+TEST(FitRestarts, ProgressRisesThroughEveryStageOfTheSearch) {
+  Random random(9);
+  const BodyPoints body = prepareBody(cloud(random, 400), "cloud");
+  FitOptions options;
+  options.points = 4;
+  options.restarts = 2 * kRestartBlock;
+  options.threads = 1;
+  std::vector<std::pair<double, double>> reports;  // (fraction, CPU seconds)
+  const double start = processCpuSeconds();
+  fitBody(body, "cloud", options,
+          [&](double fraction) { reports.emplace_back(fraction, processCpuSeconds() - start); });
+  const double total = processCpuSeconds() - start;
+  ASSERT_FALSE(reports.empty());
+  EXPECT_EQ(reports.back().first, 1.0);
+  double longest_silence = reports.front().second;
+  for (std::size_t k = 1; k < reports.size(); ++k) {
+    EXPECT_GE(reports[k].first, reports[k - 1].first) << "report " << k;
+    longest_silence = std::max(longest_silence, reports[k].second - reports[k - 1].second);
+  }
+  longest_silence = std::max(longest_silence, total - reports.back().second);
+  std::printf("%zu reports in %.2f s of CPU; the longest silence %.3f s (%.1f %%)\n",
+              reports.size(), total, longest_silence, 100.0 * longest_silence / total);
+  EXPECT_LT(longest_silence, 0.1 * total);
 }
 
 }  // namespace

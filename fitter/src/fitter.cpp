@@ -124,6 +124,11 @@ std::vector<LocalResult> optimizeStarts(const FitObjective& objective,
   return results;
 }
 
+/// The refinement's share of a fit's time, for the progress bar only. Measured on the 19 links of
+/// panda and ur5 (1000 restarts, one thread, CPU time with and without the 2 rounds): a median of
+/// 25 % at n = 8 (6 to 38 %) and 17 % at n = 4 (9 to 31 %).
+constexpr double kRefineShare = 0.25;
+
 /// A local optimization's result and the start it came from.
 struct Found {
   LocalResult best;
@@ -148,12 +153,13 @@ struct Search {
 };
 
 /// The refinement of `best` (refinement.hpp) with the options' rounds and seed, its candidates
-/// optimized like the search's starts.
+/// optimized like the search's starts. `report` gets the fraction of the rounds done.
 Refined refineSearch(const FitObjective& objective, const FitOptions& options,
-                     const LocalResult& best) {
+                     const LocalResult& best, const std::function<void(double)>& report) {
   RefineOptions refine_options;
   refine_options.rounds = options.refine_rounds;
   refine_options.seed = options.seed;
+  int rounds_done = 0;  // refine() optimizes one batch a round
   auto batch = [&](const std::vector<std::vector<Vec3>>& points) {
     std::vector<InitialGuess> starts(points.size());
     for (std::size_t k = 0; k < points.size(); ++k) {
@@ -161,16 +167,21 @@ Refined refineSearch(const FitObjective& objective, const FitOptions& options,
       starts[k].radius = objective.radius(points[k]);
       starts[k].volume = objective.volume(points[k], starts[k].radius);
     }
-    return optimizeStarts(objective, starts, options, threadCount(options), {});
+    std::vector<LocalResult> results =
+        optimizeStarts(objective, starts, options, threadCount(options),
+                       [&](double f) { report((rounds_done + f) / options.refine_rounds); });
+    ++rounds_done;
+    return results;
   };
   return refine(objective, best, refine_options, batch);
 }
 
 Search searchPoints(const FitObjective& objective, const FitOptions& options, int n,
                     std::vector<InitialGuess> extra, const std::function<void(double)>& report) {
-  // Shares of the time, for the progress bar only.
-  constexpr double kRestartShare = 0.4;
-  constexpr double kSlpShare = 0.55;
+  // Shares of a block's time, for the progress bar only: the picks (the random ones, then as much
+  // work again for the contracted ones), then the local optimizations.
+  constexpr double kPicksShare = 0.4;
+  const double random_share = options.contracted_starts ? kPicksShare / 2 : kPicksShare;
   const int threads = threadCount(options);
   const int restarts = std::max(options.restarts, 1);
   const int blocks = (restarts + kRestartBlock - 1) / kRestartBlock;
@@ -191,22 +202,25 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
     guess_options.restarts = std::min(restarts, (b + 1) * kRestartBlock);
     std::vector<InitialGuess> guesses = randomInitialGuesses(
         objective, guess_options,
-        [&](int done, int total) { report_block(kRestartShare * done / total); });
+        [&](int done, int total) { report_block(random_share * done / total); });
     search.initial_volume =
         b == 0 ? guesses.front().volume : std::min(search.initial_volume, guesses.front().volume);
     if (options.contracted_starts) {
       InitialGuessOptions contracted = guess_options;
       contracted.contraction = kContraction;
       contracted.keep = kContractedStarts;
-      for (InitialGuess& guess : randomInitialGuesses(objective, contracted))
-        guesses.push_back(std::move(guess));
+      std::vector<InitialGuess> moved =
+          randomInitialGuesses(objective, contracted, [&](int done, int total) {
+            report_block(random_share + (kPicksShare - random_share) * done / total);
+          });
+      for (InitialGuess& guess : moved) guesses.push_back(std::move(guess));
     }
     const std::size_t randoms = guesses.size();
     // The shared starts run once, with the first block's (in one batch, for the threads).
     if (b == 0) guesses.insert(guesses.end(), shared.begin(), shared.end());
     std::vector<LocalResult> results =
         optimizeStarts(objective, guesses, options, threads,
-                       [&](double f) { report_block(kRestartShare + kSlpShare * f); });
+                       [&](double f) { report_block(kPicksShare + (1.0 - kPicksShare) * f); });
     search.starts += static_cast<int>(results.size());
     if (b == 0) {
       shared_results.assign(results.begin() + static_cast<std::ptrdiff_t>(randoms), results.end());
@@ -219,7 +233,7 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
       if (results[k].volume < results[best].volume) best = k;
     }
     search.blocks.push_back({results[best], guesses[best]});
-    report_block(kRestartShare + kSlpShare);
+    report_block(1.0);
   }
   return search;
 }
@@ -227,6 +241,11 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
                   const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit,
                   std::span<const Eigen::Matrix3d> frames);
+
+/// The m of the fewer-points start at n points (below): 1 for n = 2, 2 for n >= 3.
+int fewerPoints(int n) {
+  return n == 2 ? 1 : 2;
+}
 
 /// The starts from fewer points (an extension of the paper): the best fit at m = 1 (the sphere)
 /// for n = 2, at m = 2 (the capsule) for n >= 3, found by the same search as fitBody at m, with
@@ -242,18 +261,17 @@ Search bestSearch(const FitObjective& objective, const FitOptions& options, int 
 /// (fit_capsule_test). Without the capsule start, 3 of 48 robot links came out above the optimal
 /// capsule at n = 3. `fewer_fit`, if set, is that fit's points, already found (--points auto fits
 /// every n in turn); it is what the search here would find, so passing it changes no bit.
-/// `frames` are boxFrames of the targets, for the box starts of that search.
+/// `frames` are boxFrames of the targets, for the box starts of that search; `report` gets the
+/// fraction of that search done.
 std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
                                             const FitOptions& options, int n,
                                             const std::vector<Vec3>* fewer_fit,
-                                            std::span<const Eigen::Matrix3d> frames) {
-  const int m = n == 2 ? 1 : 2;
-  const std::vector<Vec3> fewer = fewer_fit
-                                      ? *fewer_fit
-                                      : bestSearch(
-                                            objective, options, m, [](double) {}, nullptr, frames)
-                                            .best()
-                                            .best.points;
+                                            std::span<const Eigen::Matrix3d> frames,
+                                            const std::function<void(double)>& report) {
+  const int m = fewerPoints(n);
+  const std::vector<Vec3> fewer =
+      fewer_fit ? *fewer_fit
+                : bestSearch(objective, options, m, report, nullptr, frames).best().best.points;
   std::vector<std::vector<Vec3>> starts{fewer};
   for (int k = m; k < n; ++k) starts.front().push_back(fewer[k % m]);
   if (n == 2) {
@@ -282,14 +300,21 @@ std::vector<InitialGuess> fewerPointsStarts(const FitObjective& objective,
 Search bestSearch(const FitObjective& objective, const FitOptions& options, int n,
                   const std::function<void(double)>& report, const std::vector<Vec3>* fewer_fit,
                   std::span<const Eigen::Matrix3d> frames) {
+  // The fewer-points search, when it runs, takes the first m / (m + n) of the bar: the work of a
+  // search grows with its points (measured on a 400-point cloud at n = 4: 32 % of the fit).
+  const bool fewer_search = n >= 2 && options.capsule_start && !fewer_fit;
+  const double fewer_share =
+      fewer_search ? fewerPoints(n) / static_cast<double>(fewerPoints(n) + n) : 0.0;
   std::vector<InitialGuess> extra;
   if (n >= 2 && options.capsule_start) {
-    extra = fewerPointsStarts(objective, options, n, fewer_fit, frames);
+    extra = fewerPointsStarts(objective, options, n, fewer_fit, frames,
+                              [&](double f) { report(fewer_share * f); });
   }
   if (options.box_starts) {
     for (InitialGuess& guess : boxStarts(objective, n, frames)) extra.push_back(std::move(guess));
   }
-  return searchPoints(objective, options, n, std::move(extra), report);
+  return searchPoints(objective, options, n, std::move(extra),
+                      [&](double f) { report(fewer_share + (1.0 - fewer_share) * f); });
 }
 
 std::string startName(const InitialGuess& start, int n) {
@@ -366,7 +391,10 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
     const FitObjective objective(canonical.targets, options.volume);
     const std::vector<Eigen::Matrix3d> frames =
         options.box_starts ? boxFrames(objective.targets()) : std::vector<Eigen::Matrix3d>{};
-    const Search search = bestSearch(objective, options, n, report, fewer_fit, frames);
+    // The bar: the search, then the refinement of its blocks.
+    const double search_share = options.refine_rounds > 0 ? 1.0 - kRefineShare : 1.0;
+    const Search search = bestSearch(
+        objective, options, n, [&](double f) { report(search_share * f); }, fewer_fit, frames);
     stats.slp_starts = search.starts;
     stats.restarts = std::max(options.restarts, 1);
     stats.initial_volume = search.initial_volume;
@@ -387,7 +415,10 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
       for (std::size_t a = 0; a < b; ++a)
         repeated |= search.blocks[a].best.points == found.best.points;
       if (repeated) continue;
-      Refined candidate = refineSearch(objective, options, found.best);
+      const double blocks = static_cast<double>(search.blocks.size());
+      Refined candidate = refineSearch(objective, options, found.best, [&](double f) {
+        report(search_share + (1.0 - search_share) * (static_cast<double>(b) + f) / blocks);
+      });
       stats.slp_starts += candidate.candidates;
       if (!winner || candidate.best.volume < refined.best.volume) {
         refined = std::move(candidate);
