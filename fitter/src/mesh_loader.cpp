@@ -9,10 +9,12 @@
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/LogStream.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <new>
 #include <system_error>
@@ -163,6 +165,27 @@ std::string outOfMemory(const std::string& source) {
          " bytes per byte of the file";
 }
 
+/// assimp's reason for refusing `source`, in words that fit it. assimp says "No suitable reader
+/// found" both for a format it does not read and for a file that its reader for the extension
+/// refused (a truncated GLB), and "Failed to open file" for a 3MF file that is not a ZIP archive,
+/// although the file itself opened (readBytes).
+std::string readerError(const Assimp::Importer& importer, const std::string& source,
+                        const std::string& why) {
+  std::string extension = std::filesystem::path(source).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool known = !extension.empty() && importer.IsExtensionSupported(extension);
+  if (why.starts_with("No suitable reader found")) {
+    return known
+               ? "not a valid " + extension + " file (its reader refused it: truncated or corrupt?)"
+               : "assimp has no reader for " + (extension.empty() ? "files without an extension"
+                                                                  : "'" + extension + "' files");
+  }
+  if (known && why.starts_with("Failed to open file")) {
+    return "not a valid " + extension + " file (assimp: " + why + ")";
+  }
+  return why;
+}
+
 /// Reads the file with assimp, in this process (loadMesh runs it in a child).
 LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   Assimp::Importer importer;
@@ -180,7 +203,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
     const std::string why = oneLine(importer.GetErrorString());
     // assimp catches the std::bad_alloc of the memory budget (loadMesh) and keeps its what().
     if (why.find("bad_alloc") != std::string::npos) throw InputError(outOfMemory(source));
-    throw InputError(source + ": cannot read the mesh: " + why);
+    throw InputError(source + ": cannot read the mesh: " + readerError(importer, source, why));
   }
   if (!repair.empty()) {
     throw InputError(source + ": broken geometry: " + repair);
