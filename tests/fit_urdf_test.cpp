@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -254,6 +255,70 @@ TEST_F(FitUrdf, HumanoidDefaultSweepsAndCommittedConfig) {
     if (f.joint && f.name.rfind("torso", 0) == 0) {
       EXPECT_EQ(toString(f.joint->sweep), "circ1");
     }
+  }
+}
+
+/// Sets an environment variable for its lifetime, then restores it.
+class ScopedEnvironment {
+ public:
+  ScopedEnvironment(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnvironment() {
+    if (old_) {
+      setenv(name_, old_->c_str(), 1);
+    } else {
+      unsetenv(name_);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// package://NAME is found as ROS 1 and ROS 2 find it, in this order: --package-path,
+// ROS_PACKAGE_PATH (ENTRY/NAME or an entry called NAME), AMENT_PREFIX_PATH (PREFIX/share/NAME),
+// the URDF's folder or an ancestor called NAME. Each place holds the mesh at another size, so the
+// body's extent tells which one was read.
+TEST_F(FitUrdf, PackagesAreFoundWhereRos1AndRos2PutThem) {
+  auto tetraAt = [&](const fs::path& package, double size) {
+    fs::create_directories(dir_ / package / "meshes");
+    std::ofstream(dir_ / package / "meshes/tetra.obj")
+        << "v 0 0 0\nv " << size << " 0 0\nv 0 " << size << " 0\nv 0 0 " << size
+        << "\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  };
+  tetraAt("flag/rospkg", 1.0);               // ROS_PACKAGE_PATH entry/NAME
+  tetraAt("rospkg", 2.0);                    // an entry called NAME (listed after flag/)
+  tetraAt("install/b/share/rospkg", 3.0);    // AMENT_PREFIX_PATH prefix/share/NAME
+  tetraAt("override/rospkg", 4.0);           // --package-path
+  tetraAt("install/b/share/amentpkg", 5.0);  // found by AMENT_PREFIX_PATH alone
+  auto size = [&](const std::string& package, const PackagePaths& packages) {
+    const fs::path urdf = write(
+        package + ".urdf",
+        "<robot name=\"r\"><link name=\"a\"><collision><geometry><mesh filename=\"package://" +
+            package + "/meshes/tetra.obj\"/></geometry></collision></link></robot>");
+    double extent = 0.0;
+    for (const Vec3& v : robotInput(loadUrdf(urdf, packages), {}).bodies.at(0).vertices)
+      extent = std::max(extent, v.maxCoeff());
+    return extent;
+  };
+  const ScopedEnvironment ros1("ROS_PACKAGE_PATH", (dir_ / "none").string() + ":" +
+                                                       (dir_ / "flag").string() +
+                                                       "::" + (dir_ / "rospkg").string());
+  const ScopedEnvironment ros2("AMENT_PREFIX_PATH",
+                               (dir_ / "install/a").string() + ":" + (dir_ / "install/b").string());
+  EXPECT_EQ(size("rospkg", {{"rospkg", dir_ / "override/rospkg"}}), 4.0);
+  EXPECT_EQ(size("rospkg", {}), 1.0);
+  EXPECT_EQ(size("amentpkg", {}), 5.0);
+  {
+    const ScopedEnvironment only_entry("ROS_PACKAGE_PATH", (dir_ / "rospkg").string());
+    EXPECT_EQ(size("rospkg", {}), 2.0);
+  }
+  {
+    const ScopedEnvironment no_ros1("ROS_PACKAGE_PATH", "");
+    EXPECT_EQ(size("rospkg", {}), 3.0);
   }
 }
 

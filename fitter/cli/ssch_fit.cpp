@@ -104,11 +104,16 @@ class ProgressBar {
   std::mutex mutex_;
 };
 
-bool isUrdf(const std::string& file) {
+/// The file's extension in lower case: ".urdf".
+std::string lowerExtension(const std::string& file) {
   std::string extension = std::filesystem::path(file).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension == ".urdf";
+  return extension;
+}
+
+bool isUrdf(const std::string& file) {
+  return lowerExtension(file) == ".urdf";
 }
 
 void printSummary(const std::vector<fit::NamedBody>& bodies) {
@@ -212,6 +217,12 @@ Plan meshPlan(const Settings& settings, const fit::FitConfig& config) {
 
 int run(const Settings& settings) {
   // Load and check every input first: a bad one stops the run before anything is fitted.
+  for (const std::string& file : settings.inputs) {
+    if (lowerExtension(file) == ".xacro") {  // ROS robots often come as xacro macros
+      throw InputError(file + ": a xacro file must be expanded to URDF first (xacro " + file +
+                       " > robot.urdf)");
+    }
+  }
   const bool urdf = std::any_of(settings.inputs.begin(), settings.inputs.end(), isUrdf);
   if (urdf && settings.inputs.size() > 1) {
     throw InputError("a .urdf input must be the only input");

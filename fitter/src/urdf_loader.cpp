@@ -162,19 +162,30 @@ bool isSchemeFree(const std::string& path) {
   return path.find("://") == std::string::npos;
 }
 
+/// The non-empty entries of the ':'-separated environment variable `variable`.
+std::vector<std::filesystem::path> pathList(const char* variable) {
+  std::vector<std::filesystem::path> list;
+  if (const char* value = std::getenv(variable); value != nullptr) {
+    std::stringstream entries(value);
+    for (std::string entry; std::getline(entries, entry, ':');) {
+      if (!entry.empty()) list.emplace_back(entry);
+    }
+  }
+  return list;
+}
+
 /// The package's folder, or empty when it cannot be found.
 std::filesystem::path findPackage(const std::string& name, const std::filesystem::path& urdf_dir,
                                   const PackagePaths& packages) {
   if (auto it = packages.find(name); it != packages.end()) return it->second;
   std::error_code error;
-  if (const char* ros = std::getenv("ROS_PACKAGE_PATH"); ros != nullptr) {
-    std::stringstream entries(ros);
-    for (std::string entry; std::getline(entries, entry, ':');) {
-      if (entry.empty()) continue;
-      const std::filesystem::path dir(entry);
-      if (std::filesystem::is_directory(dir / name, error)) return dir / name;
-      if (dir.filename() == name && std::filesystem::is_directory(dir, error)) return dir;
-    }
+  for (const std::filesystem::path& dir : pathList("ROS_PACKAGE_PATH")) {  // ROS 1
+    if (std::filesystem::is_directory(dir / name, error)) return dir / name;
+    if (dir.filename() == name && std::filesystem::is_directory(dir, error)) return dir;
+  }
+  for (const std::filesystem::path& prefix : pathList("AMENT_PREFIX_PATH")) {  // ROS 2
+    if (std::filesystem::is_directory(prefix / "share" / name, error))
+      return prefix / "share" / name;
   }
   for (std::filesystem::path dir = std::filesystem::absolute(urdf_dir, error); !dir.empty();
        dir = dir.parent_path()) {

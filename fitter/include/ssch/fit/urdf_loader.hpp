@@ -11,8 +11,10 @@
 // names the link or joint (or the line).
 //
 // Mesh paths: `package://NAME/REST` resolves to DIR/REST with DIR from the `packages` map
-// (--package-path NAME=DIR), else from the ROS_PACKAGE_PATH entries (ENTRY/NAME, or ENTRY itself
-// if it is called NAME), else from the URDF's folder or an ancestor of it called NAME.
+// (--package-path NAME=DIR), else from the ROS_PACKAGE_PATH entries (ROS 1: ENTRY/NAME, or ENTRY
+// itself if it is called NAME), else from the AMENT_PREFIX_PATH entries (ROS 2: PREFIX/share/NAME,
+// where colcon installs a package's files), else from the URDF's folder or an ancestor of it
+// called NAME.
 // `file://PATH` is PATH; any other path is relative to the URDF's folder unless absolute.
 #pragma once
 
