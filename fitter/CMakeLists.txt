@@ -23,6 +23,7 @@ add_library(ssch_fit
   src/line_search.cpp
   src/slp_optimizer.cpp
   src/refinement.cpp
+  src/stall_guard.cpp
   src/nlopt_optimizer.cpp
   src/validation.cpp
   src/canonical_frame.cpp

@@ -4,8 +4,10 @@
 // whose volume is known in closed form.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "ssch/fit/fitter.hpp"
@@ -70,6 +72,30 @@ TEST(FitNlopt, EveryAlgorithmDescendsAndEndsFeasible) {
     std::printf("%s: volume / start %.4f after %d evaluations\n", nloptName(algorithm).c_str(),
                 result.volume / start.volume, result.iterations);
   }
+}
+
+// Every run beats its stall guard (stall_guard.hpp), and being watched changes nothing.
+TEST(FitNlopt, EveryRunIsWatchedByTheStallGuardAndGivesTheSameResult) {
+  const BodyPoints body = prepareBody(cloud(5), "cloud");
+  const FitObjective objective(body.hull);
+  const InitialGuess start = greedyInitialGuess(objective, 4);
+  std::atomic<int> stalls{0};
+  StallGuard guard(0.05, [&](const std::string&, double) { ++stalls; });
+  std::uint64_t runs = 0;
+  for (NloptAlgorithm algorithm :
+       {NloptAlgorithm::kSlsqp, NloptAlgorithm::kMma, NloptAlgorithm::kCobyla}) {
+    NloptOptions options;
+    options.algorithm = algorithm;
+    options.max_evaluations = 300;
+    const LocalResult alone = optimizeNlopt(objective, start.points, options);
+    options.stall_guard = &guard;
+    const LocalResult watched = optimizeNlopt(objective, start.points, options);
+    EXPECT_EQ(guard.runsStarted(), ++runs) << nloptName(algorithm);
+    EXPECT_EQ(watched.volume, alone.volume) << nloptName(algorithm);
+    EXPECT_EQ(watched.points, alone.points) << nloptName(algorithm);
+    EXPECT_EQ(watched.iterations, alone.iterations) << nloptName(algorithm);
+  }
+  EXPECT_EQ(stalls, 0);
 }
 
 TEST(FitNlopt, NamesRoundTrip) {

@@ -19,9 +19,11 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -36,6 +38,7 @@
 #include "ssch/fit/ignore_pairs.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "ssch/fit/mesh_split.hpp"
+#include "ssch/fit/stall_guard.hpp"
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/mesh_export.hpp"
@@ -46,6 +49,10 @@ namespace {
 
 using namespace ssch;
 using Clock = std::chrono::steady_clock;
+
+/// CPU seconds an NLopt run may spend between two evaluations before it counts as stuck. The
+/// longest gap measured in healthy runs is far below it (README, "--optimizer").
+constexpr double kQuietCpuSeconds = 10.0;
 
 struct Settings {
   std::vector<std::string> inputs;
@@ -90,7 +97,9 @@ class ProgressBar {
   }
 
   void finish() {
-    if (!enabled_ || !drawn_) return;
+    if (!enabled_) return;
+    const std::lock_guard lock(mutex_);  // a stall report clears the bar from another thread
+    if (!drawn_) return;
     std::fprintf(stderr, "\r\033[K");
     std::fflush(stderr);
     drawn_ = false;
@@ -248,7 +257,25 @@ int run(const Settings& settings) {
   ProgressBar bar(!settings.quiet && isatty(STDERR_FILENO));
   std::vector<fit::NamedBody> bodies;
   const std::size_t count = plan.bodies.size();
+  // An NLopt run that stops evaluating is stuck for good (stall_guard.hpp): say so and end, as
+  // the run cannot be stopped. Nothing has been written yet.
+  std::atomic<std::size_t> fitting{0};
+  std::optional<fit::StallGuard> guard;
+  if (settings.fit.optimizer != fit::Optimizer::kSlp) {
+    guard.emplace(kQuietCpuSeconds, [&](const std::string& run, double quiet) {
+      bar.finish();
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, "%.0f", quiet);
+      std::cerr << cli::errorLine(
+          "ssch-fit", "body '" + plan.bodies[fitting.load()].name + "': " + run +
+                          " made no progress for " + seconds +
+                          " s of CPU: NLopt is stuck (its COBYLA can loop forever, NLopt "
+                          "issue #370); nothing was written; --optimizer slp does not use NLopt");
+      std::_Exit(1);
+    });
+  }
   for (std::size_t i = 0; i < count; ++i) {
+    fitting = i;
     const fit::BodyInput& input = plan.bodies[i];
     const std::string label =
         "body " + std::to_string(i + 1) + "/" + std::to_string(count) + " " + input.name;
@@ -256,6 +283,7 @@ int run(const Settings& settings) {
       bar.update((static_cast<double>(i) + fraction) / static_cast<double>(count), label);
     };
     fit::FitOptions options = settings.fit;
+    options.nlopt.stall_guard = guard ? &*guard : nullptr;
     if (auto it = config.points.find(input.name); it != config.points.end()) {
       fit::applyPointsSpec(it->second, options);  // checked when the config was read
     }

@@ -21,6 +21,7 @@ struct Scaled {
   std::vector<Vec3> points;    // P at the current x
   std::vector<Vec3> gradient;  // scratch for pointDistanceGradient
   int evaluations = 0;
+  StallGuard::Run& watch;
 
   void unpack(const double* x) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -32,6 +33,7 @@ struct Scaled {
 double volumeFunction(unsigned dimension, const double* x, double* grad, void* data) {
   Scaled& s = *static_cast<Scaled*>(data);
   ++s.evaluations;
+  s.watch.beat();
   s.unpack(x);
   const double r = std::max(x[dimension - 1], 0.0) * s.scale;
   if (grad) {
@@ -50,6 +52,7 @@ double volumeFunction(unsigned dimension, const double* x, double* grad, void* d
 void constraintFunction(unsigned m, double* result, unsigned dimension, const double* x,
                         double* grad, void* data) {
   Scaled& s = *static_cast<Scaled*>(data);
+  s.watch.beat();
   s.unpack(x);
   const std::span<const Vec3> targets = s.objective.targets();
   for (unsigned j = 0; j < m; ++j) {
@@ -107,6 +110,7 @@ LocalResult optimizeNlopt(const FitObjective& objective, std::vector<Vec3> start
     return result;
   }
 
+  StallGuard::Run watch(options.stall_guard, nloptName(options.algorithm));
   Scaled s{objective,
            Vec3::Zero(),
            objective.scale() > 0.0 ? objective.scale() : 1.0,
@@ -114,7 +118,8 @@ LocalResult optimizeNlopt(const FitObjective& objective, std::vector<Vec3> start
            result.points.size(),
            result.points,
            std::vector<Vec3>(result.points.size()),
-           0};
+           0,
+           watch};
   for (const Vec3& p : targets) s.centre += p;
   s.centre /= static_cast<double>(targets.size());
   const unsigned dimension = static_cast<unsigned>(3 * s.n + 1);

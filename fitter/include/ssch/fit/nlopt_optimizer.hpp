@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ssch/fit/fit_objective.hpp"
+#include "ssch/fit/stall_guard.hpp"
 
 namespace ssch::fit {
 
@@ -29,6 +30,9 @@ struct NloptOptions {
   int max_evaluations = 2000;        ///< of the objective
   double relative_tolerance = 1e-9;  ///< on the volume (NLopt's ftol_rel) and on x (xtol_rel)
   double initial_step = 0.05;        ///< COBYLA's first step, as a fraction of the scale
+  /// Watches each run, which beats at every evaluation (COBYLA can loop forever without one,
+  /// stall_guard.hpp); null: not watched.
+  StallGuard* stall_guard = nullptr;
 };
 
 /// "nlopt-slsqp", "nlopt-mma", "nlopt-cobyla".
