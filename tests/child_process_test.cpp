@@ -1,19 +1,22 @@
 // Tests of runInChild (child_process.hpp): the answer's bytes come back whole; a child that
-// aborts, loops, throws or allocates past its budget is reported, never the caller's end; and the
-// child's stderr is silenced.
+// aborts, loops, blocks on a lock, throws or allocates past its budget is reported, never the
+// caller's end; and the child's stderr is silenced.
 #include "ssch/fit/child_process.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ssch::fit {
@@ -56,6 +59,50 @@ TEST(ChildProcess, AnEscapedExceptionIsAnExitCode) {
       runInChild([]() -> std::string { throw std::runtime_error("escaped"); }, {});
   EXPECT_EQ(outcome.end, ChildOutcome::End::kExitCode);
   EXPECT_EQ(outcome.exit_code, 2);
+}
+
+// The hazard of forking beside other threads: the child inherits a lock that another thread of
+// the parent holds, with no thread to release it, and waits on it forever without burning CPU.
+// Only the wall-clock budget ends that.
+TEST(ChildProcess, AChildBlockedOnALockHeldByAnotherThreadIsStoppedByTheWallBudget) {
+  std::mutex lock;
+  std::atomic<bool> held{false};
+  std::atomic<bool> release{false};
+  std::thread holder([&] {
+    const std::lock_guard guard(lock);
+    held = true;
+    while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  while (!held) std::this_thread::yield();
+  ChildBudget budget;
+  budget.cpu_seconds = 30.0;  // never reached: the child burns no CPU
+  budget.wall_seconds = 0.3;
+  const auto start = std::chrono::steady_clock::now();
+  const ChildOutcome outcome = runInChild(
+      [&] {
+        const std::lock_guard guard(lock);  // the parent's holder does not exist in the child
+        return std::string("locked");
+      },
+      budget);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  release = true;
+  holder.join();
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kWallBudget);
+  EXPECT_TRUE(outcome.answer.empty());
+  EXPECT_GE(seconds, 0.3);
+  EXPECT_LT(seconds, 30.0);
+  // With the lock free, the same work answers within the budget, through the same polling read.
+  budget.wall_seconds = 30.0;
+  const std::string bytes(3 << 20, 'x');  // larger than a pipe's buffer: several polls
+  const ChildOutcome free = runInChild(
+      [&] {
+        const std::lock_guard guard(lock);
+        return bytes;
+      },
+      budget);
+  EXPECT_EQ(free.end, ChildOutcome::End::kAnswered);
+  EXPECT_EQ(free.answer, bytes);
 }
 
 TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {

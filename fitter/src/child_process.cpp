@@ -1,6 +1,7 @@
 #include "ssch/fit/child_process.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/resource.h>
 #include <sys/time.h>
 #include <sys/wait.h>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -66,13 +68,24 @@ void writeAll(int fd, const std::string& bytes) {
   }
 }
 
-std::string readAll(int fd) {
-  std::string bytes;
+/// Reads `fd` until it closes, into `bytes`; false if `wall_seconds` (> 0) ran out first.
+bool readAll(int fd, double wall_seconds, std::string& bytes) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(wall_seconds);
   char buffer[1 << 16];
   for (;;) {
+    if (wall_seconds > 0.0) {
+      const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+      if (left <= 0.0) return false;
+      pollfd wait{fd, POLLIN, 0};
+      // Whole milliseconds, rounded up, so the last wait does not spin at 0 ms.
+      const int ready = poll(&wait, 1, static_cast<int>(std::ceil(left * 1e3)));
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready == 0) continue;  // the deadline check above decides
+    }
     const ssize_t got = read(fd, buffer, sizeof buffer);
     if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return bytes;
+    if (got <= 0) return true;
     bytes.append(buffer, static_cast<std::size_t>(got));
   }
 }
@@ -123,13 +136,16 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBud
   }
   close(pipe_fds[1]);
   ChildOutcome outcome;
-  outcome.answer = readAll(pipe_fds[0]);
+  const bool in_time = readAll(pipe_fds[0], budget.wall_seconds, outcome.answer);
+  if (!in_time) kill(child, SIGKILL);
   close(pipe_fds[0]);
   int status = 0;
   while (waitpid(child, &status, 0) < 0) {
     if (errno != EINTR) throw std::system_error(errno, std::generic_category(), "waitpid");
   }
-  if (WIFSIGNALED(status)) {
+  if (!in_time) {
+    outcome.end = ChildOutcome::End::kWallBudget;
+  } else if (WIFSIGNALED(status)) {
     outcome.signal = WTERMSIG(status);
     outcome.end =
         outcome.signal == SIGPROF ? ChildOutcome::End::kCpuBudget : ChildOutcome::End::kSignal;

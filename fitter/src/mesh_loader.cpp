@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <new>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -349,6 +350,10 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   ChildBudget budget;  // the memory as kMemoryBase explains; CPU: + 1 s per MiB of the file
   budget.memory_bytes = kMemoryBase + kMemoryPerFileByte * (error ? 0 : size);
   budget.cpu_seconds = options.reader_cpu_seconds + static_cast<double>(error ? 0 : size >> 20);
+  // A reader that burns no CPU is blocked, not slow: on a lock that another thread of a library
+  // user held when loadMesh forked (child_process.hpp). Ten times the CPU budget in real time
+  // leaves room for a machine loaded ten times over.
+  budget.wall_seconds = 10.0 * budget.cpu_seconds;
   const ChildOutcome outcome = runInChild([&] { return readAndEncode(source, options); }, budget);
   switch (outcome.end) {
     case ChildOutcome::End::kAnswered:
@@ -358,6 +363,12 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
       std::snprintf(seconds, sizeof seconds, "%g", budget.cpu_seconds);
       throw InputError(source + ": assimp did not finish reading the file within " + seconds +
                        " s of CPU");
+    }
+    case ChildOutcome::End::kWallBudget: {  // not the file's fault
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, "%g", budget.wall_seconds);
+      throw std::runtime_error(source + ": the mesh reader was blocked for " + seconds +
+                               " s (by a lock another thread held when loadMesh forked?)");
     }
     case ChildOutcome::End::kSignal:
       throw InputError(source + ": assimp crashed reading the file (" + strsignal(outcome.signal) +

@@ -10,13 +10,17 @@
 //    whose shadow memory takes terabytes of address space (childMemoryBudgetApplies);
 //  - is stopped by SIGPROF after ChildBudget::cpu_seconds of user and system time (ITIMER_PROF
 //    counts microseconds, where RLIMIT_CPU counts whole seconds; a loop burns CPU);
+//  - is killed by the parent after ChildBudget::wall_seconds of real time. A child that blocks
+//    burns no CPU: fork copies a lock that another thread of the parent held at that moment, held
+//    for good (an allocator's or a locale's), and the child waits on it forever;
 //  - writes no core file;
 //  - sends its stderr to /dev/null, because assimp prints its failed assertion before it aborts
 //    and the caller reports that in one line. Under AddressSanitizer stderr is kept, so that the
 //    sanitizer's own reports stay visible.
 //
 // fork copies only the calling thread. In a program that runs other threads, `work` must not need
-// a lock that one of them may hold (ssch-fit reads every mesh before it starts threads).
+// a lock that one of them may hold (ssch-fit reads every mesh before it starts threads); if it
+// does, the wall-clock budget ends the wait.
 #pragma once
 
 #include <cstdint>
@@ -28,15 +32,17 @@ namespace ssch::fit {
 struct ChildBudget {
   std::uint64_t memory_bytes = 0;  ///< address space beyond what the child inherits; 0: no limit
   double cpu_seconds = 0.0;        ///< user + system time; 0: no limit
+  double wall_seconds = 0.0;       ///< real time from the fork; 0: no limit
 };
 
 struct ChildOutcome {
   enum class End {
-    kAnswered,   ///< `work` returned; `answer` holds its bytes
-    kSignal,     ///< the child died of `signal` (SIGSEGV, SIGABRT, ...)
-    kCpuBudget,  ///< the CPU budget ran out
-    kExitCode,   ///< the child exited with `exit_code` without answering: an exception escaped
-                 ///< `work` (exit code 2), or a sanitizer report (AddressSanitizer's is 1)
+    kAnswered,    ///< `work` returned; `answer` holds its bytes
+    kSignal,      ///< the child died of `signal` (SIGSEGV, SIGABRT, ...)
+    kCpuBudget,   ///< the CPU budget ran out
+    kWallBudget,  ///< the wall-clock budget ran out (the parent killed the child)
+    kExitCode,    ///< the child exited with `exit_code` without answering: an exception escaped
+                  ///< `work` (exit code 2), or a sanitizer report (AddressSanitizer's is 1)
   };
   End end = End::kAnswered;
   std::string answer;

@@ -66,7 +66,9 @@ struct LoadedMesh {
 };
 
 /// Reads a mesh file. Throws InputError naming the file if it cannot be opened or parsed, holds no
-/// triangle, or a vertex or transform is not finite.
+/// triangle, or a vertex or transform is not finite. Forks (child_process.hpp): in a program with
+/// other threads, a reader blocked on a lock that one of them held at the fork is killed after
+/// 10 x its CPU budget in real time, and that is a std::runtime_error (not the file's fault).
 LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options = {});
 
 /// "FILE: ignored N point and M line primitives", or empty when nothing was ignored.
