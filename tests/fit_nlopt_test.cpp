@@ -55,10 +55,15 @@ std::vector<Vec3> rod(double length, double radius) {
   return points;
 }
 
+// Every algorithm descends and ends feasible. Every run also beats its stall guard
+// (stall_guard.hpp), and being watched changes nothing.
 TEST(FitNlopt, EveryAlgorithmDescendsAndEndsFeasible) {
   const BodyPoints body = prepareBody(cloud(3), "cloud");
   const FitObjective objective(body.hull);
   const InitialGuess start = greedyInitialGuess(objective, 4);
+  std::atomic<int> stalls{0};
+  StallGuard guard(0.05, [&](const std::string&, double) { ++stalls; });
+  std::uint64_t runs = 0;
   for (NloptAlgorithm algorithm :
        {NloptAlgorithm::kSlsqp, NloptAlgorithm::kMma, NloptAlgorithm::kCobyla}) {
     NloptOptions options;
@@ -71,29 +76,13 @@ TEST(FitNlopt, EveryAlgorithmDescendsAndEndsFeasible) {
     EXPECT_GT(result.iterations, 0);
     std::printf("%s: volume / start %.4f after %d evaluations\n", nloptName(algorithm).c_str(),
                 result.volume / start.volume, result.iterations);
-  }
-}
 
-// Every run beats its stall guard (stall_guard.hpp), and being watched changes nothing.
-TEST(FitNlopt, EveryRunIsWatchedByTheStallGuardAndGivesTheSameResult) {
-  const BodyPoints body = prepareBody(cloud(5), "cloud");
-  const FitObjective objective(body.hull);
-  const InitialGuess start = greedyInitialGuess(objective, 4);
-  std::atomic<int> stalls{0};
-  StallGuard guard(0.05, [&](const std::string&, double) { ++stalls; });
-  std::uint64_t runs = 0;
-  for (NloptAlgorithm algorithm :
-       {NloptAlgorithm::kSlsqp, NloptAlgorithm::kMma, NloptAlgorithm::kCobyla}) {
-    NloptOptions options;
-    options.algorithm = algorithm;
-    options.max_evaluations = 300;
-    const LocalResult alone = optimizeNlopt(objective, start.points, options);
     options.stall_guard = &guard;
     const LocalResult watched = optimizeNlopt(objective, start.points, options);
     EXPECT_EQ(guard.runsStarted(), ++runs) << nloptName(algorithm);
-    EXPECT_EQ(watched.volume, alone.volume) << nloptName(algorithm);
-    EXPECT_EQ(watched.points, alone.points) << nloptName(algorithm);
-    EXPECT_EQ(watched.iterations, alone.iterations) << nloptName(algorithm);
+    EXPECT_EQ(watched.volume, result.volume) << nloptName(algorithm);
+    EXPECT_EQ(watched.points, result.points) << nloptName(algorithm);
+    EXPECT_EQ(watched.iterations, result.iterations) << nloptName(algorithm);
   }
   EXPECT_EQ(stalls, 0);
 }
