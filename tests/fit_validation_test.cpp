@@ -6,9 +6,11 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "oracle/brute_force_distance.hpp"
+#include "oracle/exact_distance.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/validation.hpp"
@@ -161,6 +163,69 @@ TEST(FitValidation, CatchesABodyShrunkByOneInABillion) {
   EXPECT_GE(validateExact(p, below(check.radius), cloud).violations, 1u);
   std::printf("shrunk by 1e-9: %zu violations, max excess %.3e (r = %.6e), %zu exact decisions\n",
               check.violations, check.max_excess, r, check.exact_decisions);
+}
+
+// The promise at every size and place, checked by an independent oracle (CGAL's exact point-hull
+// distance, exact_distance.hpp): bodies from 2 micrometres to 32 km across, at the origin and a
+// thousand sizes away from it, round, flat to 1e-9 of their size and needle-thin, fit at n = 1, 3
+// and 8 to SSCHs that contain every vertex. The scales are powers of two, so a scaled body is
+// the exact copy of the unit one: its fit, scaled back, must be the unit body's fit (no absolute
+// tolerance anywhere). At the offset the copy is only rounded, so its volume must agree to 1e-6
+// plus what that rounding does to the body's thinnest extent.
+TEST(FitValidation, FitsContainEveryVertexAtAnySizeAndPlace) {
+  Random random(31);
+  const std::vector<std::vector<Vec3>> shapes = [&] {
+    std::vector<Vec3> round, flat, needle;
+    for (int i = 0; i < 30; ++i) {
+      const Vec3 q = random.inBox(1.0);
+      round.push_back(q);
+      flat.push_back(q.cwiseProduct(Vec3(1.0, 0.7, 1e-9)));
+      needle.push_back(q.cwiseProduct(Vec3(1.0, 1e-4, 1e-4)));
+    }
+    return std::vector<std::vector<Vec3>>{round, flat, needle};
+  }();
+  const char* const names[] = {"round", "flat", "needle"};
+  const double thinness[] = {1.0, 1e-9, 1e-4};
+  int checked = 0;
+  for (std::size_t shape = 0; shape < shapes.size(); ++shape) {
+    for (const int n : {1, 3, 8}) {
+      FitOptions options;
+      options.points = n;
+      options.restarts = 30;
+      options.slp.max_iterations = 30;  // containment is the validation's, however far SLP got
+      options.threads = 1;
+      const FittedBody unit = fitBody(prepareBody(shapes[shape], "unit"), "unit", options);
+      for (const int exponent : {-20, 14}) {
+        const double scale = std::ldexp(1.0, exponent);
+        for (const double offset : {0.0, 1000.0}) {
+          std::vector<Vec3> body;
+          for (const Vec3& q : shapes[shape]) body.push_back(scale * (q + Vec3(offset, 0, 0)));
+          const FittedBody fit = fitBody(prepareBody(body, "body"), "body", options);
+          const std::string what = std::string(names[shape]) + " n " + std::to_string(n) +
+                                   " scale 2^" + std::to_string(exponent) + " offset " +
+                                   std::to_string(offset);
+          const std::vector<Vec3>& points = fit.shape.points();
+          const double r = fit.shape.radius();
+          ASSERT_TRUE(std::isfinite(r)) << what;
+          for (const Vec3& q : body) {
+            EXPECT_LE(oracle::exactHullDistanceDetail(points, {q}).up, r) << what;
+            ++checked;
+          }
+          if (offset == 0.0) {
+            EXPECT_EQ(r, scale * unit.shape.radius()) << what;
+            for (std::size_t k = 0; k < points.size(); ++k)
+              EXPECT_EQ(points[k], scale * unit.shape.points()[k]) << what;
+          } else {  // the copy's coordinates are rounded to ulp(1000): relative to the body's
+                    // thinnest extent, that changes its shape by up to 1e-13 / thinness
+            EXPECT_NEAR(fit.stats.volume / (scale * scale * scale), unit.stats.volume,
+                        (1e-6 + 1e-13 / thinness[shape]) * unit.stats.volume)
+                << what;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3 * 3 * 2 * 2 * 30);
 }
 
 TEST(FitValidation, FitBlockRecordsTheValidation) {
