@@ -299,9 +299,9 @@ TEST_F(FitUrdf, PackagesAreFoundWhereRos1AndRos2PutThem) {
         package + ".urdf",
         "<robot name=\"r\"><link name=\"a\"><collision><geometry><mesh filename=\"package://" +
             package + "/meshes/tetra.obj\"/></geometry></collision></link></robot>");
+    const RobotInput input = robotInput(loadUrdf(urdf, packages), {});
     double extent = 0.0;
-    for (const Vec3& v : robotInput(loadUrdf(urdf, packages), {}).bodies.at(0).vertices)
-      extent = std::max(extent, v.maxCoeff());
+    for (const Vec3& v : input.bodies.at(0).vertices) extent = std::max(extent, v.maxCoeff());
     return extent;
   };
   const ScopedEnvironment ros1("ROS_PACKAGE_PATH", (dir_ / "none").string() + ":" +
