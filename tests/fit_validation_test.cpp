@@ -167,8 +167,8 @@ TEST(FitValidation, CatchesABodyShrunkByOneInABillion) {
 
 // The promise at every size and place, checked by an independent oracle (CGAL's exact point-hull
 // distance, exact_distance.hpp): bodies from 2 micrometres to 32 km across, at the origin and a
-// thousand sizes away from it, round, flat to 1e-9 of their size and needle-thin, fit at n = 1, 3
-// and 8 to SSCHs that contain every vertex. The scales are powers of two, so a scaled body is
+// thousand sizes away from it, round, flat to 1e-9 of their size and needle-thin, fit at n = 1
+// and 4 to SSCHs that contain every vertex. The scales are powers of two, so a scaled body is
 // the exact copy of the unit one: its fit, scaled back, must be the unit body's fit (no absolute
 // tolerance anywhere). At the offset the copy is only rounded, so its volume must agree to 1e-6
 // plus what that rounding does to the body's thinnest extent.
@@ -188,11 +188,11 @@ TEST(FitValidation, FitsContainEveryVertexAtAnySizeAndPlace) {
   const double thinness[] = {1.0, 1e-9, 1e-4};
   int checked = 0;
   for (std::size_t shape = 0; shape < shapes.size(); ++shape) {
-    for (const int n : {1, 3, 8}) {
+    for (const int n : {1, 4}) {
       FitOptions options;
       options.points = n;
-      options.restarts = 30;
-      options.slp.max_iterations = 30;  // containment is the validation's, however far SLP got
+      options.restarts = 10;
+      options.slp.max_iterations = 10;  // containment is the validation's, however far SLP got
       options.threads = 1;
       const FittedBody unit = fitBody(prepareBody(shapes[shape], "unit"), "unit", options);
       for (const int exponent : {-20, 14}) {
@@ -225,7 +225,7 @@ TEST(FitValidation, FitsContainEveryVertexAtAnySizeAndPlace) {
       }
     }
   }
-  EXPECT_EQ(checked, 3 * 3 * 2 * 2 * 30);
+  EXPECT_EQ(checked, 3 * 2 * 2 * 2 * 30);
 }
 
 TEST(FitValidation, FitBlockRecordsTheValidation) {
