@@ -12,7 +12,7 @@
 //    counts microseconds, where RLIMIT_CPU counts whole seconds; a loop burns CPU);
 //  - is killed by the parent after ChildBudget::wall_seconds of real time. A child that blocks
 //    burns no CPU: fork copies a lock that another thread of the parent held at that moment, held
-//    for good (an allocator's or a locale's), and the child waits on it forever;
+//    for good (a logger's or a locale's), and the child waits on it forever;
 //  - writes no core file;
 //  - sends its stderr to /dev/null, because assimp prints its failed assertion before it aborts
 //    and the caller reports that in one line. Under AddressSanitizer stderr is kept, so that the
