@@ -75,7 +75,8 @@ TEST_F(FitLoader, ReadsAsciiAndBinaryStlAndObj) {
   EXPECT_TRUE(contains(b.vertices(), Vec3(0, 0, 4)));
   EXPECT_EQ(prepareBody(b.vertices(), "b").vertices.size(), 4u);  // duplicates merged later
 
-  const LoadedMesh obj = loadMesh(write("t.obj", kTetraObj));
+  const fs::path tetra = write("t.obj", kTetraObj);
+  const LoadedMesh obj = loadMesh(tetra);
   EXPECT_EQ(obj.triangles(), 4u);
   EXPECT_EQ(obj.ignored_points, 1u);
   EXPECT_EQ(obj.ignored_lines, 1u);
@@ -83,9 +84,19 @@ TEST_F(FitLoader, ReadsAsciiAndBinaryStlAndObj) {
   EXPECT_FALSE(contains(obj.vertices(), Vec3(6, 6, 6)));
   EXPECT_EQ(prepareBody(obj.vertices(), "t").vertices.size(), 4u);
   const std::string warning = ignoredPrimitivesWarning(obj);
-  EXPECT_NE(warning.find("t.obj: ignored 1 point and 1 line primitives"), std::string::npos);
-  EXPECT_EQ(warning.find('\n'), std::string::npos);
+  EXPECT_EQ(warning,
+            tetra.string() + ": ignored 1 point and 1 line (points and lines enclose no volume)");
   EXPECT_TRUE(ignoredPrimitivesWarning(b).empty());
+  // Only the kinds present are named, with their plurals (panda's link6 has 19 lines).
+  LoadedMesh counted;
+  counted.source = "m.obj";
+  counted.ignored_lines = 19;
+  EXPECT_EQ(ignoredPrimitivesWarning(counted),
+            "m.obj: ignored 19 lines (points and lines enclose no volume)");
+  counted.ignored_points = 2;
+  counted.ignored_lines = 0;
+  EXPECT_EQ(ignoredPrimitivesWarning(counted),
+            "m.obj: ignored 2 points (points and lines enclose no volume)");
 }
 
 // A Collada file in centimetres, Z up, with nested node transforms and two instances.

@@ -383,9 +383,15 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
 }
 
 std::string ignoredPrimitivesWarning(const LoadedMesh& mesh) {
-  if (mesh.ignored_points == 0 && mesh.ignored_lines == 0) return {};
-  return mesh.source + ": ignored " + std::to_string(mesh.ignored_points) + " point and " +
-         std::to_string(mesh.ignored_lines) + " line primitives";
+  auto count = [](std::size_t k, const char* what) {
+    return std::to_string(k) + " " + what + (k == 1 ? "" : "s");
+  };
+  std::string ignored;
+  if (mesh.ignored_points > 0) ignored = count(mesh.ignored_points, "point");
+  if (mesh.ignored_points > 0 && mesh.ignored_lines > 0) ignored += " and ";
+  if (mesh.ignored_lines > 0) ignored += count(mesh.ignored_lines, "line");
+  if (ignored.empty()) return {};
+  return mesh.source + ": ignored " + ignored + " (points and lines enclose no volume)";
 }
 
 }  // namespace ssch::fit

@@ -71,7 +71,8 @@ struct LoadedMesh {
 /// 10 x its CPU budget in real time, and that is a std::runtime_error (not the file's fault).
 LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options = {});
 
-/// "FILE: ignored N point and M line primitives", or empty when nothing was ignored.
+/// "FILE: ignored 2 points and 1 line (points and lines enclose no volume)", naming only the
+/// kinds present; empty when nothing was ignored.
 std::string ignoredPrimitivesWarning(const LoadedMesh& mesh);
 
 }  // namespace ssch::fit
