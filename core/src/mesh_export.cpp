@@ -4,10 +4,10 @@
 #include <assimp/Exporter.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <stdexcept>
 
 #include "ssch/atomic_file.hpp"
+#include "ssch/file_extension.hpp"
 #include "ssch/ssch.hpp"
 
 namespace ssch {
@@ -16,9 +16,7 @@ namespace {
 // assimp exporter ids: binary STL, OBJ without a material file (a .mtl beside the temporary file
 // would carry the temporary name), binary PLY.
 const char* formatFor(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = lowerExtension(file);
   if (extension == ".stl") return "stlb";
   if (extension == ".obj") return "objnomtl";
   if (extension == ".ply") return "plyb";

@@ -20,7 +20,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +32,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "ssch/file_extension.hpp"
 #include "ssch/fit/fit_config.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/ignore_pairs.hpp"
@@ -112,14 +112,6 @@ class ProgressBar {
   Clock::time_point last_;
   std::mutex mutex_;
 };
-
-/// The file's extension in lower case: ".urdf".
-std::string lowerExtension(const std::string& file) {
-  std::string extension = std::filesystem::path(file).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension;
-}
 
 bool isUrdf(const std::string& file) {
   return lowerExtension(file) == ".urdf";

@@ -9,7 +9,6 @@
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/LogStream.hpp>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include <system_error>
 #include <utility>
 
+#include "ssch/file_extension.hpp"
 #include "ssch/fit/child_process.hpp"
 
 namespace ssch::fit {
@@ -172,8 +172,7 @@ std::string outOfMemory(const std::string& source) {
 /// although the file itself opened (readBytes).
 std::string readerError(const Assimp::Importer& importer, const std::string& source,
                         const std::string& why) {
-  std::string extension = std::filesystem::path(source).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = lowerExtension(source);
   const bool known = !extension.empty() && importer.IsExtensionSupported(extension);
   if (why.starts_with("No suitable reader found")) {
     return known
