@@ -9,9 +9,16 @@ find_package(Threads REQUIRED)
 # urdfdom (found at the top level): its model target brings console_bridge and TinyXML, which
 # urdf_loader.cpp uses too (urdfdom's log, the file order of links and joints).
 find_package(NLopt REQUIRED)
+# Every make_lp() of Debian's build tries to dlopen an optional external BLAS; the wrap refuses
+# that one name at once (src/lpsolve_builtin_blas.cpp says why). The wrapper's archive comes after
+# lp_solve's on the link line, so the linker finds __wrap_dlopen once lp_lib.o asks for it.
+add_library(ssch_lpsolve_builtin_blas STATIC src/lpsolve_builtin_blas.cpp)
+target_link_libraries(ssch_lpsolve_builtin_blas PRIVATE ssch_warnings)
 add_library(ssch_lpsolve INTERFACE)
 target_include_directories(ssch_lpsolve SYSTEM INTERFACE ${LPSOLVE_INCLUDE_DIR})
-target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})
+target_link_libraries(ssch_lpsolve INTERFACE ${LPSOLVE_LIBRARY} ssch_lpsolve_builtin_blas
+                                             ${COLAMD_LIBRARY} m ${CMAKE_DL_LIBS})
+target_link_options(ssch_lpsolve INTERFACE "LINKER:--wrap=dlopen")
 
 add_library(ssch_fit
   src/child_process.cpp
