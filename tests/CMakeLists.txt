@@ -75,8 +75,10 @@ ssch_add_test(canonical_frame_test ssch::fit ssch_fit_test_support)
 ssch_add_test(fit_baselines_test ssch_fit_baselines)
 ssch_add_test(child_process_test ssch::fit)
 ssch_add_test(stall_guard_test ssch::fit NLopt::nlopt)
-# lp_solve keeps its built-in BLAS: a fake libmyBLAS.so on the test's RUNPATH, which the real
-# dlopen finds, must not be loaded by lp_solve.
+# lp_solve keeps its built-in BLAS: a fake libmyBLAS.so on the test's own library path, which the
+# real dlopen finds, must not be loaded by lp_solve. The path is a DT_RPATH, not a DT_RUNPATH:
+# under ASan, dlopen is called from the sanitizer's runtime, and glibc searches only the calling
+# object's DT_RUNPATH but also the executable's DT_RPATH.
 add_library(fake_myblas MODULE support/fake_myblas.cpp)
 set_target_properties(fake_myblas PROPERTIES OUTPUT_NAME myBLAS PREFIX lib SUFFIX .so
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fake_myblas)
@@ -85,6 +87,7 @@ ssch_add_test(lpsolve_builtin_blas_test ssch_lpsolve ${CMAKE_DL_LIBS})
 add_dependencies(lpsolve_builtin_blas_test fake_myblas)
 set_target_properties(lpsolve_builtin_blas_test PROPERTIES
                       BUILD_RPATH ${CMAKE_CURRENT_BINARY_DIR}/fake_myblas)
+target_link_options(lpsolve_builtin_blas_test PRIVATE "LINKER:--disable-new-dtags")
 ssch_add_test(fit_loader_test ssch::fit assimp::assimp)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)

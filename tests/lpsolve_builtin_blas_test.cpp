@@ -1,6 +1,6 @@
 // lp_solve, linked the project's way (the ssch_lpsolve target), keeps its built-in BLAS and never
 // loads the external one it asks dlopen for on every make_lp (fitter/src/lpsolve_builtin_blas.cpp).
-// The test puts a libmyBLAS.so on the executable's own library path (its RUNPATH), where the
+// The test puts a libmyBLAS.so on the executable's own library path (its RPATH), where the
 // real dlopen finds it, and checks that lp_solve still does not load it. Without the wrap, lp_solve
 // loads the fake, finds none of its BLAS symbols, and the first solve dies of SIGSEGV.
 
@@ -49,7 +49,7 @@ TEST(LpSolveBuiltinBlas, AnExternalBlasOnTheLibraryPathIsNotLoaded) {
   // The control: the file is there to be found, so the check above is not vacuous.
   void* found = __real_dlopen(kExternalBlas, RTLD_NOW | RTLD_LOCAL);
   ASSERT_NE(found, nullptr) << "the fake " << kExternalBlas
-                            << " is not on the test's RUNPATH: " << dlerror();
+                            << " is not on the test's RPATH: " << dlerror();
   EXPECT_NE(std::getenv(kLoadedMark), nullptr);
   dlclose(found);
   unsetenv(kLoadedMark);
