@@ -106,7 +106,8 @@ TEST(ChildProcess, AChildBlockedOnALockHeldByAnotherThreadIsStoppedByTheWallBudg
 }
 
 TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {
-  if (!childMemoryBudgetApplies()) GTEST_SKIP() << "no memory budget under AddressSanitizer";
+  if (!childMemoryBudgetApplies())
+    GTEST_SKIP() << "no memory budget under Address- or ThreadSanitizer";
   ChildBudget budget;
   budget.memory_bytes = std::uint64_t{256} << 20;
   const ChildOutcome outcome = runInChild(
@@ -132,7 +133,8 @@ TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {
 }
 
 TEST(ChildProcess, TheChildsStderrIsSilencedOutsideTheSanitizers) {
-  if (!childMemoryBudgetApplies()) GTEST_SKIP() << "stderr is kept under AddressSanitizer";
+  if (!childMemoryBudgetApplies())
+    GTEST_SKIP() << "stderr is kept under Address- or ThreadSanitizer";
   int capture[2];
   ASSERT_EQ(pipe(capture), 0);
   const int saved = dup(STDERR_FILENO);

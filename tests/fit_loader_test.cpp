@@ -16,6 +16,7 @@
 #include <sys/resource.h>
 #include <assimp/DefaultLogger.hpp>
 
+#include "ssch/fit/child_process.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "support/scratch_dir.hpp"
@@ -405,9 +406,7 @@ TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
 // A header may declare far more elements than its file holds: the reader's memory budget
 // (mesh_loader.cpp, limitMemory) stops it. Before it, this 44-byte file took 3.5 GB and 14 s.
 TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {
-#ifdef __SANITIZE_ADDRESS__
-  GTEST_SKIP() << "no memory budget under AddressSanitizer (its shadow memory is terabytes)";
-#endif
+  if (!childMemoryBudgetApplies()) GTEST_SKIP() << "no memory budget under this sanitizer";
   expectOneLineError(write("big.off", "OFF\n300000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
                      "cannot read the mesh: it needs more memory than 1024 MiB");
   rusage usage{};

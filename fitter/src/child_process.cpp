@@ -15,11 +15,13 @@
 #include <cstdio>
 #include <system_error>
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SSCH_UNDER_ASAN 1
+// AddressSanitizer and ThreadSanitizer map terabytes of shadow memory, and their allocators die
+// rather than throw std::bad_alloc when mmap fails (GCC defines __SANITIZE_*, Clang has_feature).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SSCH_UNDER_SANITIZER 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SSCH_UNDER_ASAN 1
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SSCH_UNDER_SANITIZER 1
 #endif
 #endif
 
@@ -92,7 +94,7 @@ bool readAll(int fd, double wall_seconds, std::string& bytes) {
 
 [[noreturn]] void runChild(const std::function<std::string()>& work, const ChildBudget& budget,
                            int answer_fd) {
-#ifndef SSCH_UNDER_ASAN
+#ifndef SSCH_UNDER_SANITIZER
   const int null = open("/dev/null", O_WRONLY);
   if (null >= 0) dup2(null, STDERR_FILENO);
 #endif
@@ -111,7 +113,7 @@ bool readAll(int fd, double wall_seconds, std::string& bytes) {
 }  // namespace
 
 bool childMemoryBudgetApplies() {
-#ifdef SSCH_UNDER_ASAN
+#ifdef SSCH_UNDER_SANITIZER
   return false;
 #else
   return true;

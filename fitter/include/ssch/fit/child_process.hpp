@@ -6,8 +6,9 @@
 // pipe. It then ends with _exit(0), so no atexit handler or stdio buffer of the parent runs twice.
 // The parent reads until the pipe closes, reaps the child and reports how it ended. The child:
 //  - has RLIMIT_AS = the address space it inherits + ChildBudget::memory_bytes, so an allocation
-//    past the budget throws std::bad_alloc in `work`. This is not applied under AddressSanitizer,
-//    whose shadow memory takes terabytes of address space (childMemoryBudgetApplies);
+//    past the budget throws std::bad_alloc in `work`. This is not applied under Address- or
+//    ThreadSanitizer, whose shadow memory takes terabytes of address space and whose allocators
+//    die instead of throwing (childMemoryBudgetApplies);
 //  - is stopped by SIGPROF after ChildBudget::cpu_seconds of user and system time (ITIMER_PROF
 //    counts microseconds, where RLIMIT_CPU counts whole seconds; a loop burns CPU);
 //  - is killed by the parent after ChildBudget::wall_seconds of real time. A child that blocks
@@ -15,8 +16,8 @@
 //    for good (a logger's or a locale's), and the child waits on it forever;
 //  - writes no core file;
 //  - sends its stderr to /dev/null, because assimp prints its failed assertion before it aborts
-//    and the caller reports that in one line. Under AddressSanitizer stderr is kept, so that the
-//    sanitizer's own reports stay visible.
+//    and the caller reports that in one line. Under those sanitizers stderr is kept, so that their
+//    own reports stay visible.
 //
 // fork copies only the calling thread. In a program that runs other threads, `work` must not need
 // a lock that one of them may hold (ssch-fit reads every mesh before it starts threads); if it
@@ -54,7 +55,8 @@ struct ChildOutcome {
 /// or the child cannot be made.
 ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBudget& budget);
 
-/// Whether ChildBudget::memory_bytes is applied in this build (not under AddressSanitizer).
+/// Whether ChildBudget::memory_bytes is applied in this build (not under Address- or
+/// ThreadSanitizer).
 bool childMemoryBudgetApplies();
 
 }  // namespace ssch::fit
