@@ -383,8 +383,8 @@ TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
   std::string corrupted = tetra3mf();
   corrupted[corrupted.find("x=\"1\"") + 3] = '2';
   expectOneLineError(write("crc.3mf", corrupted), "assimp crashed reading the file (Aborted)");
-#ifdef __SANITIZE_ADDRESS__
-  std::printf("the SIGSEGV case is not run under AddressSanitizer, which reports it itself\n");
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  std::printf("the SIGSEGV case is not run under Address- or ThreadSanitizer, which report it\n");
 #else
   // Found by random byte edits of kCubeOff: a byte 0x9f in a face line makes assimp's OFF reader
   // crash (SIGSEGV).
