@@ -77,8 +77,8 @@ ssch_add_test(child_process_test ssch::fit)
 ssch_add_test(stall_guard_test ssch::fit NLopt::nlopt)
 # lp_solve keeps its built-in BLAS: a fake libmyBLAS.so on the test's own library path, which the
 # real dlopen finds, must not be loaded by lp_solve. The path is a DT_RPATH, not a DT_RUNPATH:
-# under ASan, dlopen is called from the sanitizer's runtime, and glibc searches only the calling
-# object's DT_RUNPATH but also the executable's DT_RPATH.
+# under ASan the sanitizer's runtime calls dlopen, and glibc searches a DT_RUNPATH only for calls
+# from the object that has it, but the executable's DT_RPATH for callers without one of their own.
 add_library(fake_myblas MODULE support/fake_myblas.cpp)
 set_target_properties(fake_myblas PROPERTIES OUTPUT_NAME myBLAS PREFIX lib SUFFIX .so
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fake_myblas)
