@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <vector>
@@ -69,9 +70,23 @@ int __WINAPI abortAfterPolls(lprec*, void* handle) {
   return ++polls > kMaxLpPolls ? TRUE : FALSE;
 }
 
+/// lp_solve keeps its BLAS state in globals: make_lp() writes the library handle (load_BLAS, and
+/// the function pointers the first time) and delete_lp() reads it. The fitting threads make and
+/// delete LPs at the same time, so this mutex serialises those two calls; solving stays parallel,
+/// and only reads the function pointers, which the first make_lp() set under this mutex.
+std::mutex lp_solve_globals;
+
 struct LpDeleter {
-  void operator()(lprec* lp) const { delete_lp(lp); }
+  void operator()(lprec* lp) const {
+    const std::lock_guard<std::mutex> lock(lp_solve_globals);
+    delete_lp(lp);
+  }
 };
+
+std::unique_ptr<lprec, LpDeleter> makeLp(int columns) {
+  const std::lock_guard<std::mutex> lock(lp_solve_globals);
+  return std::unique_ptr<lprec, LpDeleter>(make_lp(0, columns));
+}
 
 /// Step 3: the LP in units of the step s (y = dx / s), which keeps lp_solve's absolute tolerances
 /// meaningful at any scale. Returns y (3n point coordinates, then r), or nothing on failure.
@@ -80,7 +95,7 @@ std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
                                                double s) {
   const int n = static_cast<int>(cost.points.size());
   const int columns = 3 * n + 1;  // lp_solve columns are 1-based; column 3n+1 is dr
-  std::unique_ptr<lprec, LpDeleter> lp(make_lp(0, columns));
+  const std::unique_ptr<lprec, LpDeleter> lp = makeLp(columns);
   if (!lp) return std::nullopt;
   set_verbose(lp.get(), NEUTRAL);
   set_minim(lp.get());
