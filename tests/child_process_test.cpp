@@ -106,8 +106,7 @@ TEST(ChildProcess, AChildBlockedOnALockHeldByAnotherThreadIsStoppedByTheWallBudg
 }
 
 TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {
-  if (!childMemoryBudgetApplies())
-    GTEST_SKIP() << "no memory budget under Address- or ThreadSanitizer";
+  if (childUnderSanitizer()) GTEST_SKIP() << "no memory budget under Address- or ThreadSanitizer";
   ChildBudget budget;
   budget.memory_bytes = std::uint64_t{256} << 20;
   const ChildOutcome outcome = runInChild(
@@ -133,8 +132,7 @@ TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {
 }
 
 TEST(ChildProcess, TheChildsStderrIsSilencedOutsideTheSanitizers) {
-  if (!childMemoryBudgetApplies())
-    GTEST_SKIP() << "stderr is kept under Address- or ThreadSanitizer";
+  if (childUnderSanitizer()) GTEST_SKIP() << "stderr is kept under Address- or ThreadSanitizer";
   int capture[2];
   ASSERT_EQ(pipe(capture), 0);
   const int saved = dup(STDERR_FILENO);

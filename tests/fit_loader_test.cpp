@@ -383,16 +383,16 @@ TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
   std::string corrupted = tetra3mf();
   corrupted[corrupted.find("x=\"1\"") + 3] = '2';
   expectOneLineError(write("crc.3mf", corrupted), "assimp crashed reading the file (Aborted)");
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  std::printf("the SIGSEGV case is not run under Address- or ThreadSanitizer, which report it\n");
-#else
-  // Found by random byte edits of kCubeOff: a byte 0x9f in a face line makes assimp's OFF reader
-  // crash (SIGSEGV).
-  expectOneLineError(write("segv.off", std::string("OFF\n# cu1 0 0\n1 1 0\n0 1 0\n0\x9f"
-                                                   "0 1\n"
-                                                   "1777 0 1\n1 1 1")),
-                     "assimp crashed reading the file (Segmentation fault)");
-#endif
+  if (childUnderSanitizer()) {
+    std::printf("the SIGSEGV case is not run under Address- or ThreadSanitizer, which report it\n");
+  } else {
+    // Found by random byte edits of kCubeOff: a byte 0x9f in a face line makes assimp's OFF
+    // reader crash (SIGSEGV).
+    expectOneLineError(write("segv.off", std::string("OFF\n# cu1 0 0\n1 1 0\n0 1 0\n0\x9f"
+                                                     "0 1\n"
+                                                     "1777 0 1\n1 1 1")),
+                       "assimp crashed reading the file (Segmentation fault)");
+  }
   // Found the same way: a PLY header cut short after a broken property line makes assimp's PLY
   // reader loop forever.
   LoadOptions quick;
@@ -406,7 +406,7 @@ TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
 // A header may declare far more elements than its file holds: the reader's memory budget
 // (mesh_loader.cpp, limitMemory) stops it. Before it, this 44-byte file took 3.5 GB and 14 s.
 TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {
-  if (!childMemoryBudgetApplies()) GTEST_SKIP() << "no memory budget under this sanitizer";
+  if (childUnderSanitizer()) GTEST_SKIP() << "no memory budget under Address- or ThreadSanitizer";
   expectOneLineError(write("big.off", "OFF\n300000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
                      "cannot read the mesh: it needs more memory than 1024 MiB");
   rusage usage{};

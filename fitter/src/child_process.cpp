@@ -42,7 +42,7 @@ std::uint64_t mappedBytes() {
 }
 
 void limitMemory(std::uint64_t budget) {
-  if (budget == 0 || !childMemoryBudgetApplies()) return;
+  if (budget == 0 || childUnderSanitizer()) return;
   const std::uint64_t mapped = mappedBytes();
   rlimit limit{};
   if (mapped == 0 || getrlimit(RLIMIT_AS, &limit) != 0) return;
@@ -112,11 +112,11 @@ bool readAll(int fd, double wall_seconds, std::string& bytes) {
 
 }  // namespace
 
-bool childMemoryBudgetApplies() {
+bool childUnderSanitizer() {
 #ifdef SSCH_UNDER_SANITIZER
-  return false;
-#else
   return true;
+#else
+  return false;
 #endif
 }
 

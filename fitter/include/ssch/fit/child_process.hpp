@@ -8,7 +8,7 @@
 //  - has RLIMIT_AS = the address space it inherits + ChildBudget::memory_bytes, so an allocation
 //    past the budget throws std::bad_alloc in `work`. This is not applied under Address- or
 //    ThreadSanitizer, whose shadow memory takes terabytes of address space and whose allocators
-//    die instead of throwing (childMemoryBudgetApplies);
+//    die instead of throwing (childUnderSanitizer);
 //  - is stopped by SIGPROF after ChildBudget::cpu_seconds of user and system time (ITIMER_PROF
 //    counts microseconds, where RLIMIT_CPU counts whole seconds; a loop burns CPU);
 //  - is killed by the parent after ChildBudget::wall_seconds of real time. A child that blocks
@@ -55,8 +55,9 @@ struct ChildOutcome {
 /// or the child cannot be made.
 ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBudget& budget);
 
-/// Whether ChildBudget::memory_bytes is applied in this build (not under Address- or
-/// ThreadSanitizer).
-bool childMemoryBudgetApplies();
+/// Whether this build runs under Address- or ThreadSanitizer. Then a child has no memory budget
+/// (ChildBudget::memory_bytes is ignored), keeps its stderr, and a crash in it is reported by the
+/// sanitizer, which ends the child with an exit code (kExitCode) instead of the signal.
+bool childUnderSanitizer();
 
 }  // namespace ssch::fit
