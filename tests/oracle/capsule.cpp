@@ -40,6 +40,9 @@ std::vector<Vec> hullVertices(const std::vector<Vec>& points) {
   } else {
     return points;  // flat or smaller: every point is a constraint (few enough in the tests)
   }
+  // CGAL's vertex order depends on heap addresses (the run's earlier allocations), and the starts
+  // below pick vertices by index: sorted, the capsule depends on the points alone.
+  std::sort(out.begin(), out.end());
   std::vector<Vec> result;
   for (const K::Point_3& p : out) result.emplace_back(p.x(), p.y(), p.z());
   return result;
