@@ -17,6 +17,16 @@ if(SSCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(SSCH_SANITIZE_THREAD "Build with ThreadSanitizer (run: ctest -L threads)" OFF)
+if(SSCH_SANITIZE_THREAD)
+  if(SSCH_SANITIZE OR SSCH_FUZZ)
+    message(FATAL_ERROR "SSCH_SANITIZE_THREAD excludes SSCH_SANITIZE and SSCH_FUZZ: TSan and ASan "
+                        "cannot share a process")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 option(SSCH_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; ASan and UBSan)" OFF)
 if(SSCH_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer

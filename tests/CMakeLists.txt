@@ -25,14 +25,28 @@ add_library(ssch_test_support STATIC support/child_process.cpp support/braking_m
 target_include_directories(ssch_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ssch_test_support PUBLIC ssch::core PRIVATE ssch_warnings)
 
-# One test executable per source file beside the concept it tests.
+# One test executable per source file beside the concept it tests:
+#   ssch_add_test(NAME [LABEL label] [library...])
+# A label L is the ctest label of every test in NAME (ctest -L L), and the target ssch_tests_L
+# builds all executables that carry it, so that a sanitizer build can build and run only those.
+# The one label, "threads", marks the tests of the fitter's threads (parallel bodies and restarts,
+# the stall guard's watchdog, the loader's child processes beside the caller's threads), which
+# .ci/run runs again under ThreadSanitizer.
 function(ssch_add_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "")
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ssch::core ssch_oracle GTest::gtest_main ssch_warnings
-                                        ${ARGN})
+                                        ${arg_UNPARSED_ARGUMENTS})
   target_compile_definitions(${name} PRIVATE SSCH_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "SSCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(properties ENVIRONMENT "SSCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(arg_LABEL)
+    list(APPEND properties LABELS ${arg_LABEL})
+    if(NOT TARGET ssch_tests_${arg_LABEL})
+      add_custom_target(ssch_tests_${arg_LABEL})
+    endif()
+    add_dependencies(ssch_tests_${arg_LABEL} ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 ssch_add_test(ssch_test)
@@ -64,17 +78,17 @@ target_link_libraries(sweep_rounding_unbudgeted_test PRIVATE ssch::core ssch_ora
                                                              ssch_warnings CGAL::CGAL mpfr)
 gtest_discover_tests(sweep_rounding_unbudgeted_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "Unbudgeted."
                      TEST_FILTER "*NearTouching*")
-ssch_add_test(fit_optimizer_test ssch::fit CGAL::CGAL)
+ssch_add_test(fit_optimizer_test LABEL threads ssch::fit CGAL::CGAL)
 ssch_add_test(fit_validation_test ssch::fit)
 ssch_add_test(fit_nlopt_test ssch::fit)
 ssch_add_test(fit_capsule_test ssch::fit)
 ssch_add_test(fit_refinement_test ssch::fit)
-ssch_add_test(fit_restarts_test ssch::fit ssch_fit_test_support)
+ssch_add_test(fit_restarts_test LABEL threads ssch::fit ssch_fit_test_support)
 ssch_add_test(fit_regression_test ssch::fit ssch_fit_test_support)
 ssch_add_test(canonical_frame_test ssch::fit ssch_fit_test_support)
 ssch_add_test(fit_baselines_test ssch_fit_baselines)
-ssch_add_test(child_process_test ssch::fit)
-ssch_add_test(stall_guard_test ssch::fit NLopt::nlopt)
+ssch_add_test(child_process_test LABEL threads ssch::fit)
+ssch_add_test(stall_guard_test LABEL threads ssch::fit NLopt::nlopt)
 # lp_solve keeps its built-in BLAS: a fake libmyBLAS.so on the test's own library path, which the
 # real dlopen finds, must not be loaded by lp_solve. The path is a DT_RPATH, not a DT_RUNPATH:
 # under ASan the sanitizer's runtime calls dlopen, and glibc searches a DT_RUNPATH only for calls
@@ -88,7 +102,7 @@ add_dependencies(lpsolve_builtin_blas_test fake_myblas)
 set_target_properties(lpsolve_builtin_blas_test PROPERTIES
                       BUILD_RPATH ${CMAKE_CURRENT_BINARY_DIR}/fake_myblas)
 target_link_options(lpsolve_builtin_blas_test PRIVATE "LINKER:--disable-new-dtags")
-ssch_add_test(fit_loader_test ssch::fit assimp::assimp)
+ssch_add_test(fit_loader_test LABEL threads ssch::fit assimp::assimp)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)
 ssch_add_test(fit_robots_test ssch::fit urdfdom::urdfdom_model)
@@ -110,7 +124,7 @@ set_source_files_properties(bad_inputs_test.cpp PROPERTIES OBJECT_DEPENDS
                             ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases.txt)
 
 # Bit-identical outputs of ssch-fit (any --threads) and ssch-check (any run).
-ssch_add_test(determinism_test ssch_test_support)
+ssch_add_test(determinism_test LABEL threads ssch_test_support)
 target_compile_definitions(determinism_test PRIVATE SSCH_FIT_EXE="$<TARGET_FILE:ssch-fit>"
                                                     SSCH_CHECK_EXE="$<TARGET_FILE:ssch-check>")
 add_dependencies(determinism_test ssch-fit ssch-check)
