@@ -23,6 +23,7 @@ target_link_options(ssch_lpsolve INTERFACE "LINKER:--wrap=dlopen")
 add_library(ssch_fit
   src/child_process.cpp
   src/mesh_loader.cpp
+  src/mesh_answer.cpp
   src/hull_points.cpp
   src/radius.cpp
   src/fit_objective.cpp

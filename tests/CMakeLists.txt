@@ -103,6 +103,7 @@ set_target_properties(lpsolve_builtin_blas_test PROPERTIES
                       BUILD_RPATH ${CMAKE_CURRENT_BINARY_DIR}/fake_myblas)
 target_link_options(lpsolve_builtin_blas_test PRIVATE "LINKER:--disable-new-dtags")
 ssch_add_test(fit_loader_test LABEL threads ssch::fit assimp::assimp)
+ssch_add_test(mesh_answer_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)
 ssch_add_test(fit_robots_test ssch::fit urdfdom::urdfdom_model)

@@ -22,6 +22,7 @@
 
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/child_process.hpp"
+#include "ssch/fit/mesh_answer.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -241,82 +242,10 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   return out;
 }
 
-// --- The child's answer, through a pipe: 'E' and an error line, or 'M' and the mesh. ---
-
-template <class T>
-void put(std::string& out, const T& value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof value);
-}
-
-void putString(std::string& out, const std::string& text) {
-  put<std::uint64_t>(out, text.size());
-  out += text;
-}
-
-std::string encode(const LoadedMesh& mesh) {
-  std::string out = "M";
-  put<std::uint64_t>(out, mesh.ignored_points);
-  put<std::uint64_t>(out, mesh.ignored_lines);
-  put<std::uint64_t>(out, mesh.parts.size());
-  for (const MeshPart& part : mesh.parts) {
-    putString(out, part.node);
-    putString(out, part.mesh);
-    put<std::uint64_t>(out, part.triangles);
-    put<std::uint64_t>(out, part.vertices.size());
-    for (const Vec3& v : part.vertices) out.append(reinterpret_cast<const char*>(v.data()), 24);
-  }
-  return out;
-}
-
-/// Reads what encode wrote. The child is this code, so a short answer is a bug, not input.
-class AnswerReader {
- public:
-  explicit AnswerReader(const std::string& bytes) : bytes_(bytes) {}
-
-  template <class T>
-  T get() {
-    T value;
-    std::memcpy(&value, take(sizeof value), sizeof value);
-    return value;
-  }
-  std::string getString() {
-    const auto size = static_cast<std::size_t>(get<std::uint64_t>());
-    return std::string(take(size), size);
-  }
-  const char* take(std::size_t size) {
-    if (size > bytes_.size() - at_)
-      throw std::logic_error("loadMesh: the reader's answer is short");
-    const char* at = bytes_.data() + at_;
-    at_ += size;
-    return at;
-  }
-
- private:
-  const std::string& bytes_;
-  std::size_t at_ = 1;  // after the 'M'
-};
-
-LoadedMesh decode(const std::string& answer, const std::string& source) {
-  AnswerReader in(answer);
-  LoadedMesh mesh;
-  mesh.source = source;
-  mesh.ignored_points = in.get<std::uint64_t>();
-  mesh.ignored_lines = in.get<std::uint64_t>();
-  mesh.parts.resize(in.get<std::uint64_t>());
-  for (MeshPart& part : mesh.parts) {
-    part.node = in.getString();
-    part.mesh = in.getString();
-    part.triangles = in.get<std::uint64_t>();
-    part.vertices.resize(in.get<std::uint64_t>());
-    for (Vec3& v : part.vertices) std::memcpy(v.data(), in.take(24), 24);
-  }
-  return mesh;
-}
-
 /// What the child answers: 'M' and the mesh, or 'E' and the error line.
 std::string readAndEncode(const std::string& source, const LoadOptions& options) {
   try {
-    return encode(readMesh(source, options));
+    return encodeMeshAnswer(readMesh(source, options));
   } catch (const InputError& e) {
     return std::string("E") + e.what();
   } catch (const std::bad_alloc&) {
@@ -378,7 +307,7 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   }
   if (outcome.answer.empty()) throw InputError(source + ": the mesh reader gave no answer");
   if (outcome.answer[0] == 'E') throw InputError(oneLine(outcome.answer.substr(1)));
-  return decode(outcome.answer, source);
+  return decodeMeshAnswer(outcome.answer, source);
 }
 
 std::string ignoredPrimitivesWarning(const LoadedMesh& mesh) {
