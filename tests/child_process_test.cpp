@@ -1,6 +1,6 @@
 // Tests of runInChild (child_process.hpp): the answer's bytes come back whole; a child that
-// aborts, loops, blocks on a lock, throws or allocates past its budget is reported, never the
-// caller's end; and the child's stderr is silenced.
+// aborts, loops, blocks on a lock, throws, allocates past its budget or answers past its limit is
+// reported, never the caller's end; and the child's stderr is silenced.
 #include "ssch/fit/child_process.hpp"
 
 #include <gtest/gtest.h>
@@ -129,6 +129,26 @@ TEST(ChildProcess, AllocatingPastTheMemoryBudgetThrowsInTheChild) {
       },
       budget);
   EXPECT_EQ(within.answer, std::string(1, '\1'));
+}
+
+TEST(ChildProcess, AnAnswerPastItsLimitIsCutOffAndTheChildKilled) {
+  ChildBudget budget;
+  budget.answer_bytes = std::uint64_t{1} << 20;
+  budget.wall_seconds = 30.0;  // a child left writing into the full pipe would block until then
+  const auto start = std::chrono::steady_clock::now();
+  const ChildOutcome outcome =
+      runInChild([] { return std::string(std::size_t{4} << 20, 'x'); }, budget);  // 4 MiB
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(outcome.end, ChildOutcome::End::kAnswerTooLong);
+  EXPECT_TRUE(outcome.answer.empty());
+  EXPECT_LT(seconds, 15.0);  // killed at the limit, not by the wall-clock budget
+  // An answer of exactly the limit is read whole, one byte more is not.
+  const std::string exact(budget.answer_bytes, 'y');
+  const ChildOutcome at_limit = runInChild([&] { return exact; }, budget);
+  EXPECT_EQ(at_limit.end, ChildOutcome::End::kAnswered);
+  EXPECT_EQ(at_limit.answer, exact);
+  EXPECT_EQ(runInChild([&] { return exact + 'z'; }, budget).end, ChildOutcome::End::kAnswerTooLong);
 }
 
 TEST(ChildProcess, TheChildsStderrIsSilencedOutsideTheSanitizers) {

@@ -70,15 +70,18 @@ void writeAll(int fd, const std::string& bytes) {
   }
 }
 
-/// Reads `fd` until it closes, into `bytes`; false if `wall_seconds` (> 0) ran out first.
-bool readAll(int fd, double wall_seconds, std::string& bytes) {
+enum class ReadEnd { kClosed, kOutOfTime, kTooLong };
+
+/// Reads `fd` until it closes, into `bytes`. Stops early when `wall_seconds` (> 0) runs out, or
+/// when `bytes` would pass `max_bytes` (> 0); then `bytes` holds at most `max_bytes`.
+ReadEnd readAll(int fd, double wall_seconds, std::uint64_t max_bytes, std::string& bytes) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::duration<double>(wall_seconds);
   char buffer[1 << 16];
   for (;;) {
     if (wall_seconds > 0.0) {
       const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-      if (left <= 0.0) return false;
+      if (left <= 0.0) return ReadEnd::kOutOfTime;
       pollfd wait{fd, POLLIN, 0};
       // Whole milliseconds, rounded up, so the last wait does not spin at 0 ms.
       const int ready = poll(&wait, 1, static_cast<int>(std::ceil(left * 1e3)));
@@ -87,7 +90,10 @@ bool readAll(int fd, double wall_seconds, std::string& bytes) {
     }
     const ssize_t got = read(fd, buffer, sizeof buffer);
     if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return true;
+    if (got <= 0) return ReadEnd::kClosed;
+    // Checked before the append, so the parent never holds more than max_bytes of the answer.
+    if (max_bytes > 0 && static_cast<std::uint64_t>(got) > max_bytes - bytes.size())
+      return ReadEnd::kTooLong;
     bytes.append(buffer, static_cast<std::size_t>(got));
   }
 }
@@ -138,15 +144,18 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBud
   }
   close(pipe_fds[1]);
   ChildOutcome outcome;
-  const bool in_time = readAll(pipe_fds[0], budget.wall_seconds, outcome.answer);
-  if (!in_time) kill(child, SIGKILL);
+  const ReadEnd read_end =
+      readAll(pipe_fds[0], budget.wall_seconds, budget.answer_bytes, outcome.answer);
+  if (read_end != ReadEnd::kClosed) kill(child, SIGKILL);
   close(pipe_fds[0]);
   int status = 0;
   while (waitpid(child, &status, 0) < 0) {
     if (errno != EINTR) throw std::system_error(errno, std::generic_category(), "waitpid");
   }
-  if (!in_time) {
+  if (read_end == ReadEnd::kOutOfTime) {
     outcome.end = ChildOutcome::End::kWallBudget;
+  } else if (read_end == ReadEnd::kTooLong) {
+    outcome.end = ChildOutcome::End::kAnswerTooLong;
   } else if (WIFSIGNALED(status)) {
     outcome.signal = WTERMSIG(status);
     outcome.end =

@@ -282,6 +282,9 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   // user held when loadMesh forked (child_process.hpp). Ten times the CPU budget in real time
   // leaves room for a machine loaded ten times over.
   budget.wall_seconds = 10.0 * budget.cpu_seconds;
+  // The child builds its whole answer within its memory budget, so an honest answer is never
+  // longer. A longer one comes from a reader gone wrong that keeps writing into the pipe.
+  budget.answer_bytes = budget.memory_bytes;
   const ChildOutcome outcome = runInChild([&] { return readAndEncode(source, options); }, budget);
   switch (outcome.end) {
     case ChildOutcome::End::kAnswered:
@@ -298,6 +301,9 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
       throw std::runtime_error(source + ": the mesh reader was blocked for " + seconds +
                                " s (by a lock another thread held when loadMesh forked?)");
     }
+    case ChildOutcome::End::kAnswerTooLong:
+      throw InputError(source + ": the mesh reader's answer is longer than its " +
+                       std::to_string(budget.answer_bytes >> 20) + " MiB memory budget");
     case ChildOutcome::End::kSignal:
       throw InputError(source + ": assimp crashed reading the file (" + strsignal(outcome.signal) +
                        ")");

@@ -14,6 +14,9 @@
 //  - is killed by the parent after ChildBudget::wall_seconds of real time. A child that blocks
 //    burns no CPU: fork copies a lock that another thread of the parent held at that moment, held
 //    for good (a logger's or a locale's), and the child waits on it forever;
+//  - is killed by the parent once its answer passes ChildBudget::answer_bytes. The parent holds
+//    the whole answer in memory, so without this limit a child gone wrong that keeps writing
+//    would fill the parent's memory, not its own;
 //  - writes no core file;
 //  - sends its stderr to /dev/null, because assimp prints its failed assertion before it aborts
 //    and the caller reports that in one line. Under those sanitizers stderr is kept, so that their
@@ -34,16 +37,18 @@ struct ChildBudget {
   std::uint64_t memory_bytes = 0;  ///< address space beyond what the child inherits; 0: no limit
   double cpu_seconds = 0.0;        ///< user + system time; 0: no limit
   double wall_seconds = 0.0;       ///< real time from the fork; 0: no limit
+  std::uint64_t answer_bytes = 0;  ///< the longest answer the parent reads; 0: no limit
 };
 
 struct ChildOutcome {
   enum class End {
-    kAnswered,    ///< `work` returned; `answer` holds its bytes
-    kSignal,      ///< the child died of `signal` (SIGSEGV, SIGABRT, ...)
-    kCpuBudget,   ///< the CPU budget ran out
-    kWallBudget,  ///< the wall-clock budget ran out (the parent killed the child)
-    kExitCode,    ///< the child exited with `exit_code` without answering: an exception escaped
-                  ///< `work` (exit code 2), or a sanitizer report (AddressSanitizer's is 1)
+    kAnswered,       ///< `work` returned; `answer` holds its bytes
+    kSignal,         ///< the child died of `signal` (SIGSEGV, SIGABRT, ...)
+    kCpuBudget,      ///< the CPU budget ran out
+    kWallBudget,     ///< the wall-clock budget ran out (the parent killed the child)
+    kAnswerTooLong,  ///< the answer passed ChildBudget::answer_bytes (the parent killed the child)
+    kExitCode,       ///< the child exited with `exit_code` without answering: an exception escaped
+                     ///< `work` (exit code 2), or a sanitizer report (AddressSanitizer's is 1)
   };
   End end = End::kAnswered;
   std::string answer;

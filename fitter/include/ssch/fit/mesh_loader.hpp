@@ -24,8 +24,9 @@
 // or loop forever (PLY), and a header may declare billions of vertices. So assimp runs in a child
 // process (child_process.hpp) with a memory budget of 1 GiB + 256 bytes per byte of the file and a
 // CPU budget (LoadOptions::reader_cpu_seconds); a child that dies or runs out of either is an
-// InputError, and the parent takes the vertices back through a pipe, checking every length in
-// the answer against its bytes before it allocates (mesh_answer.hpp).
+// InputError, and the parent takes the vertices back through a pipe. It reads no more of the
+// answer than the child's memory budget, and checks every length in the answer against its bytes
+// before it allocates (mesh_answer.hpp).
 #pragma once
 
 #include <cstddef>
