@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "cli_support.hpp"
@@ -186,6 +187,18 @@ void progress(std::size_t done, std::size_t total, double seconds) {
   if (done == total) std::fprintf(stderr, "\n");
 }
 
+/// The checker of `model`, read from `model_file`. What the checker refuses (a joint with no
+/// a_max or a_B, and no --acceleration or --deceleration) is the model's fault, so the error names
+/// the model's file.
+std::unique_ptr<Checker> makeChecker(const Model& model, const CheckerSettings& settings,
+                                     const std::string& model_file) {
+  try {
+    return std::make_unique<Checker>(model, settings);
+  } catch (const InputError& e) {
+    throw InputError(model_file + ": " + e.what());
+  }
+}
+
 int run(const Options& options) {
   const Model model = readModel(options.model);
   CheckerSettings settings;
@@ -194,7 +207,8 @@ int run(const Options& options) {
   settings.intervals.default_deceleration = options.deceleration;
   settings.safety_distance = options.safety_distance;
   settings.budget_flops = options.budget_flops;
-  Checker checker(model, settings);
+  const std::unique_ptr<Checker> checker_owner = makeChecker(model, settings, options.model);
+  Checker& checker = *checker_owner;
   const Kinematics& kinematics = checker.kinematics();
   const auto joints = static_cast<std::size_t>(kinematics.jointCount());
 
