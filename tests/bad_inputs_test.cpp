@@ -132,10 +132,23 @@ void writeTwoMillionVertexStl(const fs::path& file) {
   }
 }
 
+/// A URDF with 100,000 nested elements inside <robot>: TinyXML parses nesting by recursion, and
+/// this depth overflowed its stack (SIGSEGV) before the loader's depth check.
+void writeDeeplyNestedUrdf(const fs::path& file) {
+  constexpr int kDepth = 100'000;
+  std::ofstream out(file, std::ios::binary);
+  out << "<?xml version=\"1.0\"?>\n<robot name=\"deep\">\n  <link name=\"base\"/>\n";
+  for (int k = 0; k < kDepth; ++k) out << "<a>";
+  for (int k = 0; k < kDepth; ++k) out << "</a>";
+  out << "\n</robot>\n";
+}
+
 fs::path generated(const std::string& name, const fs::path& dir) {
   const fs::path file = dir / name;
   if (name == "two-million.stl") {
     writeTwoMillionVertexStl(file);
+  } else if (name == "deep-100000.urdf") {
+    writeDeeplyNestedUrdf(file);
   } else {
     ADD_FAILURE() << "no generator for %GEN%/" << name;
   }

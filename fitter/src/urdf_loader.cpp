@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -79,15 +80,81 @@ std::size_t badUtf8Line(const std::string& text) {
   return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
+/// TinyXML, which both urdfdom and readOutline use, parses nested elements by recursion: 100,000
+/// levels overflow the stack (measured: SIGSEGV; 20,000 pass). No URDF nests more than a handful.
+constexpr int kMaxXmlDepth = 1000;
+
+/// The 1-based line where the element nesting of `text` first passes kMaxXmlDepth, or 0. A scan
+/// of the markup, not a parser: comments, CDATA, processing instructions and declarations are
+/// skipped, and quoted attribute values may hold '>'. On malformed XML it may count differently
+/// from TinyXML, which then reports the XML error itself.
+std::size_t tooDeepLine(const std::string& text) {
+  int depth = 0;
+  std::size_t line = 1;
+  auto skipPast = [&](std::size_t from, const char* end) {
+    const std::size_t at = text.find(end, from);
+    const std::size_t stop = at == std::string::npos ? text.size() : at + std::strlen(end);
+    line += static_cast<std::size_t>(std::count(text.begin() + from, text.begin() + stop, '\n'));
+    return stop;
+  };
+  for (std::size_t k = 0; k < text.size();) {
+    if (text[k] == '\n') ++line;
+    if (text[k] != '<') {
+      ++k;
+      continue;
+    }
+    if (text.compare(k, 4, "<!--") == 0) {
+      k = skipPast(k, "-->");
+    } else if (text.compare(k, 9, "<![CDATA[") == 0) {
+      k = skipPast(k, "]]>");
+    } else if (text.compare(k, 2, "<?") == 0) {
+      k = skipPast(k, "?>");
+    } else if (text.compare(k, 2, "<!") == 0 || text.compare(k, 2, "</") == 0) {
+      if (text[k + 1] == '/') --depth;
+      k = skipPast(k, ">");
+    } else {  // a start tag: find its end outside quoted values
+      char quote = 0;
+      std::size_t end = k + 1;
+      for (; end < text.size() && (quote != 0 || text[end] != '>'); ++end) {
+        if (text[end] == '\n') ++line;
+        if (quote == 0 && (text[end] == '"' || text[end] == '\'')) {
+          quote = text[end];
+        } else if (text[end] == quote) {
+          quote = 0;
+        }
+      }
+      if (end >= text.size() || text[end - 1] != '/') ++depth;
+      if (depth > kMaxXmlDepth) return line;
+      k = end + 1;
+    }
+  }
+  return 0;
+}
+
 /// What the loader reads from the XML itself: link and joint names in document order (urdfdom's
-/// maps are sorted by name) and each joint's parent and child link.
+/// maps are sorted by name), each link's count of collision and visual elements, and each joint's
+/// parent and child link.
 struct Outline {
+  struct Link {
+    std::string name;
+    std::size_t collisions = 0;
+    std::size_t visuals = 0;
+  };
   struct Joint {
     std::string name, parent, child;
   };
-  std::vector<std::string> links;
+  std::vector<Link> links;
   std::vector<Joint> joints;
 };
+
+std::size_t childCount(const TiXmlElement& element, const char* tag) {
+  std::size_t count = 0;
+  for (const TiXmlElement* e = element.FirstChildElement(tag); e != nullptr;
+       e = e->NextSiblingElement(tag)) {
+    ++count;
+  }
+  return count;
+}
 
 std::string childLink(const TiXmlElement& joint, const char* tag) {
   const TiXmlElement* element = joint.FirstChildElement(tag);
@@ -107,7 +174,9 @@ Outline readOutline(const std::string& text) {
     const char* name = e->Attribute("name");
     if (name == nullptr) continue;
     const std::string tag = e->Value();
-    if (tag == "link") outline.links.emplace_back(name);
+    if (tag == "link") {
+      outline.links.push_back({name, childCount(*e, "collision"), childCount(*e, "visual")});
+    }
     if (tag == "joint") {
       outline.joints.push_back({name, childLink(*e, "parent"), childLink(*e, "child")});
     }
@@ -131,7 +200,7 @@ void checkJointTree(const Outline& outline, const std::string& source) {
   }
   std::map<std::string, std::size_t> walk_of;  // the walk that first reached a link
   for (std::size_t walk = 0; walk < outline.links.size(); ++walk) {
-    std::string link = outline.links[walk];
+    std::string link = outline.links[walk].name;
     while (true) {
       const auto [at, added] = walk_of.emplace(link, walk);
       if (!added) {
@@ -419,15 +488,31 @@ std::pair<std::string, std::filesystem::path> parsePackagePath(const std::string
   return {entry.substr(0, eq), std::filesystem::path(entry.substr(eq + 1))};
 }
 
+/// Throws if urdfdom kept fewer than the `in_file` `kind` elements of a link: `parsed` in its
+/// array, or the single `has_one` (urdfdom versions that fill only that).
+void checkAllParsed(std::size_t parsed, bool has_one, std::size_t in_file, const std::string& where,
+                    const char* kind, const std::string& errors) {
+  const std::size_t kept = std::max(parsed, has_one ? std::size_t{1} : std::size_t{0});
+  if (kept >= in_file) return;
+  throw InputError(where + ": urdfdom could not read " + std::to_string(in_file - kept) +
+                   " of its " + std::to_string(in_file) + " " + kind + " elements" +
+                   (errors.empty() ? std::string() : " (" + oneLine(errors) + ")"));
+}
+
 UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packages) {
   const std::string source = file.string();
   const std::string text = readText(file, source);
   if (const std::size_t line = badUtf8Line(text); line != 0) {
     throw InputError(source + ": line " + std::to_string(line) + ": not valid UTF-8");
   }
+  if (const std::size_t line = tooDeepLine(text); line != 0) {
+    throw InputError(source + ": line " + std::to_string(line) + ": elements nested deeper than " +
+                     std::to_string(kMaxXmlDepth) + " levels");
+  }
   const Outline outline = readOutline(text);
   checkJointTree(outline, source);
   urdf::ModelInterfaceSharedPtr model;
+  std::string parse_errors;  // urdfdom logs an element it cannot parse and may drop it (below)
   {
     const CapturedLog log;
     try {
@@ -439,6 +524,7 @@ UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packag
       const std::string why = log.errors().empty() ? "urdfdom rejected it" : log.errors();
       throw InputError(source + ": not a valid URDF: " + oneLine(why));
     }
+    parse_errors = log.errors();
   }
   if (!model->getRoot()) throw InputError(source + ": not a valid URDF: no root link");
 
@@ -448,10 +534,18 @@ UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packag
   robot.root = model->getRoot()->name;
   const std::filesystem::path dir = file.parent_path();
 
-  for (const std::string& name : outline.links) {
+  for (const Outline::Link& entry : outline.links) {
+    const std::string& name = entry.name;
     const urdf::LinkConstSharedPtr link = model->getLink(name);
     if (!link) continue;
     const std::string where = source + ": link '" + name + "'";
+    // urdfdom 3 drops a collision or visual element it cannot parse (a box size "nan 1 1", a
+    // scale of two numbers) and still returns the model. The body would then miss that geometry,
+    // so a dropped element is an error.
+    checkAllParsed(link->collision_array.size(), link->collision != nullptr, entry.collisions,
+                   where, "collision", parse_errors);
+    checkAllParsed(link->visual_array.size(), link->visual != nullptr, entry.visuals, where,
+                   "visual", parse_errors);
     UrdfLink out;
     out.name = name;
     out.collision = toGeometries(link->collision_array, where, "collision", dir, packages);
