@@ -7,6 +7,7 @@ add_library(ssch_core
   src/support_mesh.cpp
   src/mesh_export.cpp
   src/atomic_file.cpp
+  src/input_file.cpp
   src/model.cpp
   src/model_json.cpp
   src/kinematics.cpp

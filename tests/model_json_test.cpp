@@ -73,7 +73,7 @@ TEST(ModelJson, WritesAtomicallyAndReadsTheFileBack) {
     readModel(file);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), file.string() + ": cannot open the file");
+    EXPECT_EQ(std::string(e.what()), file.string() + ": no such file");
   }
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ssch/atomic_file.hpp"
+#include "ssch/input_file.hpp"
 
 namespace ssch {
 namespace {
@@ -331,12 +332,8 @@ Model parseModel(const std::string& text, const std::string& source) {
 }
 
 Model readModel(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(file.string() + ": cannot read the file");
-  return parseModel(text.str(), file.string());
+  constexpr std::uint64_t kMaxModelBytes = std::uint64_t{256} << 20;  // 100x a 26-body model
+  return parseModel(readInputFile(file, kMaxModelBytes), file.string());
 }
 
 std::string modelToJson(const Model& model) {

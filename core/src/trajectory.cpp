@@ -5,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include "ssch/input_file.hpp"
+
 namespace ssch {
 namespace {
 
@@ -127,11 +129,9 @@ Trajectory parseTrajectory(const std::string& text, const std::string& source,
 }
 
 Trajectory readTrajectory(const std::filesystem::path& file, const Kinematics& kinematics) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseTrajectory(text.str(), file.string(), kinematics);
+  // An hour of 1 kHz samples of 20 joints with velocities is about 1.5 GB of CSV.
+  constexpr std::uint64_t kMaxTrajectoryBytes = std::uint64_t{4} << 30;
+  return parseTrajectory(readInputFile(file, kMaxTrajectoryBytes), file.string(), kinematics);
 }
 
 }  // namespace ssch

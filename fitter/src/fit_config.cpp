@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ssch/fit/fitter.hpp"
+#include "ssch/input_file.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -129,11 +130,8 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source) {
 }
 
 FitConfig readFitConfig(const std::filesystem::path& file) {
-  const std::string source = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(source + ": cannot open the file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parseFitConfig(text, source);
+  constexpr std::uint64_t kMaxConfigBytes = std::uint64_t{256} << 20;
+  return parseFitConfig(readInputFile(file, kMaxConfigBytes), file.string());
 }
 
 void checkNames(const FitConfig& config, const std::vector<std::string>& bodies,

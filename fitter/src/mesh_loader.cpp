@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <system_error>
@@ -23,6 +24,7 @@
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/child_process.hpp"
 #include "ssch/fit/mesh_answer.hpp"
+#include "ssch/input_file.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -46,10 +48,7 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
 }
 
 void checkReadable(const std::filesystem::path& file, const std::string& source) {
-  std::error_code error;
-  const auto status = std::filesystem::status(file, error);
-  if (error || !std::filesystem::exists(status)) throw InputError(source + ": no such file");
-  if (!std::filesystem::is_regular_file(status)) throw InputError(source + ": not a regular file");
+  checkInputFile(file, std::numeric_limits<std::uint64_t>::max());  // the child's budget limits
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(source + ": cannot open the file");
   if (in.peek() == std::ifstream::traits_type::eof())

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "ssch/input_file.hpp"
 #include "ssch/utf8.hpp"
 
 namespace ssch::fit {
@@ -57,16 +58,7 @@ std::string oneLine(std::string text) {
 }
 
 std::string readText(const std::filesystem::path& file, const std::string& source) {
-  std::error_code error;
-  const auto status = std::filesystem::status(file, error);
-  if (error || !std::filesystem::exists(status)) throw InputError(source + ": no such file");
-  if (!std::filesystem::is_regular_file(status)) throw InputError(source + ": not a regular file");
-  if (std::filesystem::file_size(file, error) > kMaxUrdfBytes) {
-    throw InputError(source + ": the file is larger than 256 MiB");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(source + ": cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = readInputFile(file, kMaxUrdfBytes);
   if (text.empty()) throw InputError(source + ": the file is empty");
   return text;
 }
