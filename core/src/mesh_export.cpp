@@ -13,8 +13,8 @@
 namespace ssch {
 namespace {
 
-// assimp exporter ids: binary STL, OBJ without a material file (a .mtl beside the temporary file
-// would carry the temporary name), binary PLY.
+// assimp exporter ids: binary STL, OBJ without a material file (one file: a .mtl would be a
+// second one, named after the file), binary PLY.
 const char* formatFor(const std::filesystem::path& file) {
   const std::string extension = lowerExtension(file);
   if (extension == ".stl") return "stlb";
@@ -63,13 +63,17 @@ void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::p
     scene.mMeshes[i] = toAssimp(meshes[i]);
     scene.mRootNode->mMeshes[i] = i;
   }
-  writeAtomically(file, [&](const std::filesystem::path& temporary) {
-    Assimp::Exporter exporter;
-    if (exporter.Export(&scene, format, temporary.string()) != aiReturn_SUCCESS) {
-      throw std::runtime_error(file.string() +
-                               ": cannot export mesh: " + exporter.GetErrorString());
-    }
-  });
+  // To memory, then through the checked writer: assimp's own file writer ignores write errors,
+  // so a full disk left a truncated mesh and success.
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, format);
+  if (blob == nullptr) {
+    throw std::runtime_error(file.string() + ": cannot export mesh: " + exporter.GetErrorString());
+  }
+  // The formats used here (OBJ without materials, STL, PLY) are one file; more would be lost.
+  if (blob->next != nullptr)
+    throw std::logic_error(std::string("mesh format ") + format + " writes two files");
+  writeFileAtomically(file, std::string_view(static_cast<const char*>(blob->data), blob->size));
 }
 
 }  // namespace ssch
