@@ -105,6 +105,22 @@ TEST_F(FitCli, NamesThatAreNotUtf8AreReplacedWithAWarning) {
   EXPECT_TRUE(fs::exists(dir_ / "fitted" / (model.bodies[0].name + ".obj")));
 }
 
+// Link names come from the URDF: "../../esc" must not write outside --mesh-out.
+TEST_F(FitCli, MeshOutKeepsEveryFileInsideTheFolder) {
+  const fs::path urdf = dir_ / "escape.urdf";
+  std::ofstream(urdf) << "<robot name=\"escape\"><link name=\"../../esc\"><collision><geometry>"
+                         "<box size=\"0.1 0.2 0.3\"/></geometry></collision></link></robot>\n";
+  const fs::path meshes = dir_ / "a" / "b" / "meshes";
+  const test::ChildResult r = run({urdf.string(), "-o", (dir_ / "m.json").string(), "--restarts",
+                                   "10", "--mesh-out", meshes.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(meshes / ".._.._esc.obj"));
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "esc.obj"));
+  EXPECT_EQ(std::distance(fs::recursive_directory_iterator(dir_ / "a"),
+                          fs::recursive_directory_iterator()),
+            3);  // b, meshes and the one mesh
+}
+
 // Bad mesh files (after a good one, so that nothing may be written for that either) are cases of
 // the hostile-input corpus, tests/bad_inputs/cases.txt; here the usage errors.
 TEST_F(FitCli, UsageErrorsExitWithCodeTwo) {

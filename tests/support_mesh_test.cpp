@@ -74,6 +74,19 @@ TEST_P(MeshExport, WritesAFileAssimpReadsBack) {
 
 INSTANTIATE_TEST_SUITE_P(Formats, MeshExport, ::testing::Values(".stl", ".obj", ".ply"));
 
+TEST(MeshFileNames, EveryNameIsOnePlainFileAndNoneIsGivenTwice) {
+  MeshFileNames names;
+  EXPECT_EQ(names("arm", ".obj"), "arm.obj");
+  EXPECT_EQ(names("../../esc", ".obj"), ".._.._esc.obj");  // one component: no way out
+  EXPECT_EQ(names("..", ".obj"), "_.obj");
+  EXPECT_EQ(names(".", ".obj"), "__2.obj");  // "_" is given: "_" + "_2"
+  EXPECT_EQ(names("", ".obj"), "__3.obj");
+  EXPECT_EQ(names("a\\b\nc\x7f", ".obj"), "a_b_c_.obj");
+  EXPECT_EQ(names("arm", ".obj"), "arm_2.obj");  // the same name again
+  EXPECT_EQ(names("arm_2", ".obj"), "arm_2_2.obj");
+  EXPECT_EQ(names("caf\xC3\xA9", ".obj"), "caf\xC3\xA9.obj");  // UTF-8 is kept
+}
+
 TEST(MeshExportErrors, UnknownExtensionIsAnInputError) {
   EXPECT_THROW(exportMeshes({}, std::filesystem::temp_directory_path() / "x.dxf"), InputError);
 }

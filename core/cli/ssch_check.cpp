@@ -115,12 +115,13 @@ void writePairs(const Checker& checker, const std::string& file) {
 
 void exportSwept(const Checker& checker, const std::string& dir) {
   std::filesystem::create_directories(dir);
+  MeshFileNames file_names;
   for (const BodyPair& pair : checker.pairs()) {
     const std::string a = checker.model().bodies[pair.body_a].name;
     const std::string b = checker.model().bodies[pair.body_b].name;
     exportMeshes({{a, supportMesh(checker.sweptVolume(pair.volume_a))},
                   {b, supportMesh(checker.sweptVolume(pair.volume_b))}},
-                 std::filesystem::path(dir) / (a + "--" + b + ".obj"));
+                 std::filesystem::path(dir) / file_names(a + "--" + b, ".obj"));
   }
 }
 

@@ -76,4 +76,19 @@ void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::p
   writeFileAtomically(file, std::string_view(static_cast<const char*>(blob->data), blob->size));
 }
 
+std::string MeshFileNames::operator()(const std::string& name, const std::string& extension) {
+  std::string safe = name;
+  for (char& c : safe) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\' || byte < 0x20 || byte == 0x7f) c = '_';
+  }
+  if (safe.empty() || safe == "." || safe == "..")
+    safe.assign(1, '_');  // GCC 12 -Wrestrict misfires on = "_"
+  std::string file = safe + extension;
+  for (int copy = 2; !given_.insert(file).second; ++copy) {
+    file = safe + "_" + std::to_string(copy) + extension;
+  }
+  return file;
+}
+
 }  // namespace ssch

@@ -299,9 +299,10 @@ int run(const Settings& settings) {
   if (!settings.mesh_out.empty()) {
     const std::filesystem::path dir(settings.mesh_out);
     std::filesystem::create_directories(dir);
+    MeshFileNames file_names;
     for (const fit::NamedBody& entry : bodies) {
       exportMeshes({{entry.name, supportMesh(entry.body.shape.view())}},
-                   dir / (entry.name + ".obj"));
+                   dir / file_names(entry.name, ".obj"));
     }
   }
   writeModel(model, settings.output);
