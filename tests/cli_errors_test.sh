@@ -38,6 +38,9 @@ expect "qd arity" "--qd: expected 19 values" -- "$check" "$model" --q "$zeros" -
 expect "no input" "give the state with --q" -- "$check" "$model"
 expect "bad mode" "--mode" -- "$check" "$model" --q "$zeros" --mode fast
 expect "negative latency" "--latency" -- "$check" "$model" --q "$zeros" --latency -1
+expect "negative budget" "--budget-flops: expected an integer from 0 to 18446744073709551615, got '-1'" -- "$check" "$model" --q "$zeros" --budget-flops -1
+expect "budget past 2^64" "got '18446744073709551616'" -- "$check" "$model" --q "$zeros" --budget-flops 18446744073709551616
+expect "budget 1e23" "got '1e23'" -- "$check" "$model" --q "$zeros" --budget-flops 1e23
 
 csv "$header" "0,$zeros"
 expect "plot pair" "--plot-pair" -- "$check" "$model" --trajectory "$work/traj.csv" --plot "$work/out.csv" --plot-pair "lHand,nose"

@@ -126,11 +126,13 @@ TEST_F(FitCli, MeshOutKeepsEveryFileInsideTheFolder) {
 TEST_F(FitCli, UsageErrorsExitWithCodeTwo) {
   const std::string good = (ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj").string();
   const std::string model = (dir_ / "x.json").string();
-  for (const std::vector<std::string>& arguments :
-       std::vector<std::vector<std::string>>{{good},  // no -o
-                                             {good, "-o", model, "--points", "17"},
-                                             {good, "-o", model, "--points", "0"},
-                                             {good, "-o", model, "--optimizer", "magic"}}) {
+  for (const std::vector<std::string>& arguments : std::vector<std::vector<std::string>>{
+           {good},  // no -o
+           {good, "-o", model, "--points", "17"},
+           {good, "-o", model, "--points", "0"},
+           {good, "-o", model, "--optimizer", "magic"},
+           {good, "-o", model, "--seed", "-1"},
+           {good, "-o", model, "--seed", "18446744073709551616"}}) {
     const test::ChildResult r = run(arguments);
     EXPECT_EQ(r.exit_code, 2) << arguments.back() << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -59,6 +61,21 @@ inline CLI::Validator finiteAtLeastZero(bool strictly_positive = false) {
                         (strictly_positive ? "> 0" : ">= 0") + ", got '" + text + "'";
       },
       strictly_positive ? "POSITIVE" : "NONNEGATIVE");
+}
+
+/// A validator for decimal integers 0..2^64-1 with a short message. CLI11 reads "-1" into an
+/// unsigned option as 2^64-1 and clamps "1e30" there: a --budget-flops of -1 was an unlimited
+/// real-time budget.
+inline CLI::Validator unsignedInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value);
+        const bool ok = !text.empty() && error == std::errc() && stop == end;
+        return ok ? "" : "expected an integer from 0 to 18446744073709551615, got '" + text + "'";
+      },
+      "UINT64");
 }
 
 /// "PROGRAM: MESSAGE\n" with every control character of the message escaped (\n, \r, \t, \xHH),

@@ -304,7 +304,8 @@ int main(int argc, char** argv) {
   q->excludes(trajectory);
   app.add_option("--mode", o.mode, "plain (GJK_r to convergence) or realtime (FLOP budget)")
       ->check(CLI::IsMember({"plain", "realtime"}));
-  app.add_option("--budget-flops", o.budget_flops, "real-time FLOP budget per cycle");
+  app.add_option("--budget-flops", o.budget_flops, "real-time FLOP budget per cycle")
+      ->check(ssch::cli::unsignedInteger());
   app.add_option("--latency", o.latency, "t_L of eq. 36 [s]")
       ->check(ssch::cli::finiteAtLeastZero());
   app.add_option("--safety-distance", o.safety_distance, "brake at or below this distance [m]")

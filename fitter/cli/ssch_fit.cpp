@@ -338,7 +338,9 @@ int main(int argc, char** argv) {
   app.add_option("--restarts", s.fit.restarts, "random initial guesses per body")
       ->capture_default_str()
       ->check(CLI::Range(1, 100'000'000));
-  app.add_option("--seed", s.fit.seed, "seed of the random initial guesses")->capture_default_str();
+  app.add_option("--seed", s.fit.seed, "seed of the random initial guesses")
+      ->capture_default_str()
+      ->check(ssch::cli::unsignedInteger());
   app.add_option("--slp-starts", s.fit.slp_starts,
                  "run the SLP from this many of the best random initial guesses")
       ->capture_default_str()
