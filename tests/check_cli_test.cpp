@@ -80,5 +80,51 @@ TEST(CheckCli, SummaryAgreesWithTheCycleCsv) {
   }
 }
 
+// The plot's title is the model's name, which the model file sets: it reached python through a
+// shell command line, so a quote in it ran commands. And the plot's data went to a fixed name in
+// TMPDIR, left there when the plot failed.
+TEST(CheckCli, PlotTitleIsNeverRunByAShell) {
+  test::ScratchDir dir("check_cli_plot");
+  const fs::path data = test::sourceDir() / "data/humanoid";
+  std::string model = test::readBytes((data / "model.json").string());
+  const std::string name = "\"name\": \"humanoid\"";
+  ASSERT_NE(model.find(name), std::string::npos);
+  const fs::path pwned = dir / "pwned";
+  model.replace(
+      model.find(name), name.size(),
+      "\"name\": \"x'; touch " + pwned.string() + "; echo '$(touch " + pwned.string() + ")\"");
+  const fs::path model_file = dir.write("model.json", model);
+  std::istringstream rows(test::readBytes((data / "hands-approach.csv").string()));
+  std::string trajectory;
+  std::string row;
+  for (int k = 0; k < 30 && std::getline(rows, row); ++k) trajectory += row + "\n";
+  const fs::path csv = dir.write("short.csv", trajectory);
+  auto leftovers = [] {
+    int count = 0;
+    for (const auto& entry : fs::directory_iterator(fs::temp_directory_path())) {
+      count += entry.path().filename().string().rfind("ssch-check-", 0) == 0;
+    }
+    return count;
+  };
+  const int before = leftovers();
+  const fs::path png = dir / "plot.png";
+  const test::ChildResult r = test::runChild({SSCH_CHECK_EXE, model_file.string(), "--trajectory",
+                                              csv.string(), "--plot", png.string(), "--quiet"},
+                                             600.0);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::readBytes(png.string()).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_FALSE(fs::exists(pwned));
+  // A plot that cannot be written is one line naming the path, and leaves no folder behind.
+  const fs::path nowhere = dir / "no-such-folder" / "plot.png";
+  const test::ChildResult bad =
+      test::runChild({SSCH_CHECK_EXE, model_file.string(), "--trajectory", csv.string(), "--plot",
+                      nowhere.string(), "--quiet"},
+                     600.0);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "ssch-check: " + nowhere.string() +
+                         ": cannot write the file: No such file or directory\n");
+  EXPECT_EQ(leftovers(), before);
+}
+
 }  // namespace
 }  // namespace ssch

@@ -7,10 +7,14 @@
 //              [--export-swept DIR] [--quiet]
 //
 // Exit code 0 when the run completed (brake decisions are data), 2 for bad input.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -19,8 +23,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <sstream>
+#include <system_error>
+#include <vector>
 
 #include "cli_support.hpp"
 #include "ssch/atomic_file.hpp"
@@ -141,6 +148,63 @@ int findPair(const Checker& checker, const std::string& pair_name) {
   throw InputError("--plot-pair: '" + pair_name + "' is not a checked pair of bodies (A,B)");
 }
 
+/// A private folder under TMPDIR (mkdtemp: mode 0700, a name nobody can guess), removed with
+/// everything in it when this goes away, also when the plot fails.
+class PrivateFolder {
+ public:
+  PrivateFolder() {
+    std::string name = (std::filesystem::temp_directory_path() / "ssch-check-XXXXXX").string();
+    if (::mkdtemp(name.data()) == nullptr) {
+      throw std::system_error(errno, std::generic_category(), "mkdtemp " + name);
+    }
+    path_ = name;
+  }
+  ~PrivateFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  PrivateFolder(const PrivateFolder&) = delete;
+  PrivateFolder& operator=(const PrivateFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string readFileBytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// The last non-empty line of `text` (a Python traceback ends with the exception).
+std::string lastLine(const std::string& text) {
+  const std::size_t end = text.find_last_not_of("\n");
+  if (end == std::string::npos) return "no message";
+  const std::size_t begin = text.rfind('\n', end);
+  return text.substr(begin == std::string::npos ? 0 : begin + 1, end - begin);
+}
+
+/// Runs argv[0] with `argv`, no shell, stdout and stderr into `log`; true if it exits with 0.
+bool runLogged(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> args;
+  for (const std::string& arg : argv) args.push_back(const_cast<char*>(arg.c_str()));
+  args.push_back(nullptr);
+  pid_t child = 0;
+  const int error = posix_spawn(&child, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) return false;
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) return false;
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 void plot(const Model& model, const CheckerSettings& settings, const Trajectory& trajectory,
           const std::string& file, const std::string& pair_name) {
   Checker plain(model, settings);
@@ -164,19 +228,22 @@ void plot(const Model& model, const CheckerSettings& settings, const Trajectory&
     csv << trajectory.time[k] << ',' << state_min << ',' << p.min_distance << ',' << r.min_distance
         << ',' << (r.brake ? 1 : 0) << '\n';
   }
-  const auto data =
-      std::filesystem::temp_directory_path() / ("ssch-plot-" + std::to_string(::getpid()) + ".csv");
+  const PrivateFolder work;
+  const std::filesystem::path data = work.path() / "distances.csv";
+  const std::filesystem::path png = work.path() / "plot.png";
+  const std::filesystem::path log = work.path() / "python.log";
   writeFileAtomically(data, csv.str());
   const char* env = std::getenv("SSCH_SCRIPTS_DIR");
   const std::string script = std::string(env ? env : SSCH_SCRIPTS_DIR) + "/plot_distances.py";
   const std::string title = model.name + (pair_name.empty() ? "" : " " + pair_name);
-  writeAtomically(file, [&](const std::filesystem::path& temporary) {
-    const std::string command = "/usr/bin/python3 '" + script + "' '" + data.string() + "' '" +
-                                temporary.string() + "' '" + title + "'";
-    const int status = std::system(command.c_str());
-    if (status != 0) throw std::runtime_error("plotting failed: " + command);
-  });
-  std::filesystem::remove(data);
+  // The title is the model's name: untrusted, so it goes to python as an argument of its own,
+  // never through a shell.
+  if (!runLogged({"/usr/bin/python3", script, data.string(), png.string(), title}, log)) {
+    throw std::runtime_error("--plot: " + script + " failed: " + lastLine(readFileBytes(log)));
+  }
+  // The picture is made in the private folder and written by the checked writer, so a bad --plot
+  // path is one line naming it (atomic_file.hpp).
+  writeFileAtomically(file, readFileBytes(png));
 }
 
 void progress(std::size_t done, std::size_t total, double seconds) {
