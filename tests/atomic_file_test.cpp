@@ -15,6 +15,7 @@
 #include "ssch/ssch.hpp"
 #include "ssch/support_mesh.hpp"
 #include "support/child_process.hpp"
+#include "support/input_error.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace ssch {
@@ -23,17 +24,6 @@ namespace {
 std::size_t entries(const std::filesystem::path& dir) {
   return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(dir),
                                                 std::filesystem::directory_iterator()));
-}
-
-/// The message of the InputError that `write` throws ("" if it throws none).
-template <typename Write>
-std::string errorOf(Write write) {
-  try {
-    write();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 /// Files written while this lives are limited to `bytes`; SIGXFSZ is ignored, so a write past the
@@ -70,10 +60,10 @@ TEST(AtomicFile, WritesTheWholeFileAndLeavesNothingElse) {
 TEST(AtomicFile, AnUnwritablePathNamesTheTargetAndTheReason) {
   const test::ScratchDir dir("atomic_file_paths");
   const auto missing = dir / "no-such-folder" / "m.json";
-  EXPECT_EQ(errorOf([&] { writeFileAtomically(missing, "x"); }),
+  EXPECT_EQ(test::inputErrorOf([&] { writeFileAtomically(missing, "x"); }),
             missing.string() + ": cannot write the file: No such file or directory");
   std::filesystem::create_directory(dir / "folder");
-  EXPECT_EQ(errorOf([&] { writeFileAtomically(dir / "folder", "x"); }),
+  EXPECT_EQ(test::inputErrorOf([&] { writeFileAtomically(dir / "folder", "x"); }),
             (dir / "folder").string() + ": cannot write the file: Is a directory");
   EXPECT_EQ(entries(dir.path()), 1u);  // only the folder: no temporary file is left
 }
@@ -84,7 +74,7 @@ TEST(AtomicFile, AWriteCutShortIsAnErrorAndKeepsTheOldFile) {
   writeFileAtomically(file, "old");
   {
     const FileSizeLimit limit(4096);
-    EXPECT_EQ(errorOf([&] { writeFileAtomically(file, std::string(1 << 20, 'x')); }),
+    EXPECT_EQ(test::inputErrorOf([&] { writeFileAtomically(file, std::string(1 << 20, 'x')); }),
               file.string() + ": cannot write the file: File too large");
   }
   EXPECT_EQ(test::readBytes(file.string()), "old");
@@ -100,7 +90,7 @@ TEST(AtomicFile, AMeshExportCutShortIsAnError) {
     const auto file = dir / name;
     {
       const FileSizeLimit limit(4096);
-      EXPECT_NE(errorOf([&] {
+      EXPECT_NE(test::inputErrorOf([&] {
                   exportMeshes({{"ball", ball}}, file);
                 }).find(file.string() + ": cannot write the file: File too large"),
                 std::string::npos)

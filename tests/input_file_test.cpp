@@ -11,21 +11,11 @@
 #include <string>
 
 #include "ssch/ssch.hpp"
+#include "support/input_error.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace ssch {
 namespace {
-
-/// The message of the InputError that `read` throws ("" if it throws none).
-template <typename Read>
-std::string errorOf(Read read) {
-  try {
-    read();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(InputFile, ARegularFileReadsBackWhole) {
   const test::ScratchDir dir("input_file");
@@ -40,14 +30,17 @@ TEST(InputFile, ARegularFileReadsBackWhole) {
 TEST(InputFile, WhatIsNotARegularFileIsRefusedByName) {
   const test::ScratchDir dir("input_file_kinds");
   const auto missing = dir / "missing.json";
-  EXPECT_EQ(errorOf([&] { readInputFile(missing, 1 << 20); }), missing.string() + ": no such file");
-  EXPECT_EQ(errorOf([&] { readInputFile(dir.path(), 1 << 20); }),
+  EXPECT_EQ(test::inputErrorOf([&] { readInputFile(missing, 1 << 20); }),
+            missing.string() + ": no such file");
+  EXPECT_EQ(test::inputErrorOf([&] { readInputFile(dir.path(), 1 << 20); }),
             dir.path().string() + ": not a regular file");
-  EXPECT_EQ(errorOf([&] { readInputFile("/dev/zero", 1 << 20); }), "/dev/zero: not a regular file");
+  EXPECT_EQ(test::inputErrorOf([&] { readInputFile("/dev/zero", 1 << 20); }),
+            "/dev/zero: not a regular file");
   const auto fifo = dir / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_EQ(errorOf([&] { readInputFile(fifo, 1 << 20); }), fifo.string() + ": not a regular file");
+  EXPECT_EQ(test::inputErrorOf([&] { readInputFile(fifo, 1 << 20); }),
+            fifo.string() + ": not a regular file");
   // Refused without opening: opening a FIFO with no writer blocks.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
@@ -55,7 +48,7 @@ TEST(InputFile, WhatIsNotARegularFileIsRefusedByName) {
 TEST(InputFile, AFileOverTheLimitIsRefused) {
   const test::ScratchDir dir("input_file_limit");
   const auto file = dir.write("big.csv", std::string((1 << 20) + 1, 'x'));
-  EXPECT_EQ(errorOf([&] { readInputFile(file, 1 << 20); }),
+  EXPECT_EQ(test::inputErrorOf([&] { readInputFile(file, 1 << 20); }),
             file.string() + ": the file is larger than 1 MiB");
   EXPECT_EQ(readInputFile(file, (1 << 20) + 1).size(), (1u << 20) + 1);
 }
