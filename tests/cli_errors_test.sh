@@ -45,6 +45,12 @@ expect "budget 1e23" "got '1e23'" -- "$check" "$model" --q "$zeros" --budget-flo
 csv "$header" "0,$zeros"
 expect "plot pair" "--plot-pair" -- "$check" "$model" --trajectory "$work/traj.csv" --plot "$work/out.csv" --plot-pair "lHand,nose"
 expect "info unknown body" "--with: the model has no body 'nose'" -- "$info" "$model" --with nose
+# An output that is an input or another output: refused before anything is read or written.
+cp "$model" "$work/model.json"
+expect "out is the model" "the output of --out is also the input model" -- "$check" "$work/model.json" --q "$zeros" --out "$work/model.json"
+cmp -s "$model" "$work/model.json" || { echo "FAIL out is the model: the model changed"; failures=$((failures + 1)); }
+expect "out is the trajectory" "the output of --pairs-out is also the input --trajectory" -- "$check" "$model" --trajectory "$work/traj.csv" --pairs-out "$work/./traj.csv"
+expect "two outputs, one file" "given as the output of both --out and --pairs-out" -- "$check" "$model" --q "$zeros" --out "$work/out.csv" --pairs-out "$work/../$(basename "$work")/out.csv"
 
 # And the good path: the whole pair table of one state, closest pair first.
 cases=$((cases + 1))

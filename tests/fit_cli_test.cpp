@@ -121,6 +121,18 @@ TEST_F(FitCli, MeshOutKeepsEveryFileInsideTheFolder) {
             3);  // b, meshes and the one mesh
 }
 
+TEST_F(FitCli, AnOutputThatIsAnInputIsRefusedBeforeTheFit) {
+  const fs::path mesh = dir_ / "hand.obj";
+  fs::copy_file(ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj", mesh);
+  const std::string before = test::readBytes(mesh.string());
+  const std::string spelled = (dir_ / "." / "hand.obj").string();
+  const test::ChildResult r = run({mesh.string(), "-o", spelled});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ssch-fit: " + spelled + ": the output of -o is also the input file (" +
+                       mesh.string() + ")\n");
+  EXPECT_EQ(test::readBytes(mesh.string()), before);
+}
+
 // Bad mesh files (after a good one, so that nothing may be written for that either) are cases of
 // the hostile-input corpus, tests/bad_inputs/cases.txt; here the usage errors.
 TEST_F(FitCli, UsageErrorsExitWithCodeTwo) {

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -108,6 +109,46 @@ inline std::string errorLine(const char* program, const std::string& message) {
     }
   }
   return line + "\n";
+}
+
+/// A file named on the command line, and the option (or argument) that named it.
+struct NamedPath {
+  std::string option;
+  std::string path;  ///< empty: not given
+};
+
+/// Whether `a` and `b` are the same file: the same existing file (also through links or another
+/// spelling), or, for a file not there yet, the same absolute path.
+inline bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code error;
+  if (std::filesystem::equivalent(a, b, error) && !error) return true;
+  std::error_code error_a, error_b;
+  const auto absolute_a = std::filesystem::weakly_canonical(a, error_a);
+  const auto absolute_b = std::filesystem::weakly_canonical(b, error_b);
+  return !error_a && !error_b && absolute_a == absolute_b;
+}
+
+/// Refuses an output that names an input or an earlier output, before any work: the run would
+/// overwrite its own input (`ssch-fit box.stl -o box.stl` replaced the mesh with the model) or
+/// one of its outputs with another.
+inline void checkOutputsApart(const std::vector<NamedPath>& inputs,
+                              const std::vector<NamedPath>& outputs) {
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    const NamedPath& out = outputs[k];
+    if (out.path.empty()) continue;
+    for (const NamedPath& in : inputs) {
+      if (!in.path.empty() && sameFile(out.path, in.path)) {
+        throw InputError(out.path + ": the output of " + out.option + " is also the input " +
+                         in.option + " (" + in.path + ")");
+      }
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (!outputs[j].path.empty() && sameFile(out.path, outputs[j].path)) {
+        throw InputError(out.path + ": given as the output of both " + outputs[j].option + " and " +
+                         out.option);
+      }
+    }
+  }
 }
 
 /// Parses the command line; on a usage error prints one line and returns 2, on --help prints the

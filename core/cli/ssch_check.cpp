@@ -268,6 +268,9 @@ std::unique_ptr<Checker> makeChecker(const Model& model, const CheckerSettings& 
 }
 
 int run(const Options& options) {
+  cli::checkOutputsApart(
+      {{"model", options.model}, {"--trajectory", options.trajectory}},
+      {{"--out", options.out}, {"--pairs-out", options.pairs_out}, {"--plot", options.plot}});
   const Model model = readModel(options.model);
   CheckerSettings settings;
   settings.intervals.latency = options.latency;

@@ -233,6 +233,9 @@ int run(const Settings& settings) {
     throw InputError(
         "--use-visual, --package-path, --acceleration and --deceleration need a .urdf input");
   }
+  std::vector<ssch::cli::NamedPath> inputs = {{"--config", settings.config}};
+  for (const std::string& file : settings.inputs) inputs.push_back({"file", file});
+  ssch::cli::checkOutputsApart(inputs, {{"-o", settings.output}});
   const fit::FitConfig config =
       settings.config.empty() ? fit::FitConfig{} : fit::readFitConfig(settings.config);
   Plan plan = urdf ? robotPlan(settings, config) : meshPlan(settings, config);
