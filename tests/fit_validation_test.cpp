@@ -2,6 +2,7 @@
 // that a fitted body contains every vertex of its mesh.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -113,6 +114,23 @@ TEST(FitValidation, SmallestDoubleRadiusForAnIrrationalDistance) {
   EXPECT_TRUE(containsExactly(point, check.radius, vertex[0]));
   EXPECT_FALSE(containsExactly(point, below(check.radius), vertex[0]));
   EXPECT_NEAR(check.radius, std::sqrt(2.0), 1e-15);
+}
+
+// Distances whose square is outside the double range: d2 ~ 1e-600 rounds to 0, and the fix used
+// to step up from 0 one ulp at a time (a URDF mesh scale of 1e-300 hung ssch-fit). Each radius
+// must still be the smallest double that contains the vertex, found at once.
+TEST(FitValidation, SmallestDoubleRadiusForDistancesBelowTheDoubleRange) {
+  for (const double scale : {1e-300, 1e-200, 1e-170, 3e-160}) {
+    const std::vector<Vec3> point = {Vec3(0, 0, 0)};
+    const std::vector<Vec3> vertex = {Vec3(scale, scale, 0)};
+    const auto start = std::chrono::steady_clock::now();
+    const ValidationResult check = validateExact(point, 0.0, vertex);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+    ASSERT_EQ(check.violations, 1u) << scale;
+    EXPECT_TRUE(containsExactly(point, check.radius, vertex[0])) << scale;
+    EXPECT_FALSE(containsExactly(point, below(check.radius), vertex[0])) << scale;
+    EXPECT_NEAR(check.radius / scale, std::sqrt(2.0), 1e-12) << scale;
+  }
 }
 
 TEST(FitValidation, AgreesWithABruteForceDistanceOnDegenerateSets) {

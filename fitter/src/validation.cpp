@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -155,14 +157,24 @@ Simplex gjkSimplex(std::span<const Vec3> points, const Vec3& x) {
   return s;
 }
 
-/// The smallest double rho >= 0 with rho^2 >= d2.
+/// The smallest double rho >= 0 with rho^2 >= d2 (d2 >= 0).
 double smallestRadiusFor(const Q& d2) {
-  double rho = std::sqrt(CGAL::to_double(d2));
-  const double inf = std::numeric_limits<double>::infinity();
   auto enough = [&](double value) { return !(Q(value) * Q(value) < d2); };
-  while (rho > 0.0 && enough(std::nextafter(rho, 0.0))) rho = std::nextafter(rho, 0.0);
-  while (!enough(rho)) rho = std::nextafter(rho, inf);
-  return rho;
+  const double guess = std::sqrt(CGAL::to_double(d2));
+  if (enough(guess) && (guess == 0.0 || !enough(std::nextafter(guess, 0.0)))) return guess;
+  // The guess is off by more than an ulp only when d2 is outside the double range: 1e-300 m
+  // coordinates give d2 ~ 1e-600, which rounds to 0, and stepping up an ulp at a time from 0
+  // would take ~1e23 steps. So search the bit patterns, which non-negative doubles order like
+  // their values: an upper bound by doubling, then bisection, about 64 exact tests.
+  double upper = std::max(guess, std::numeric_limits<double>::denorm_min());
+  while (!enough(upper)) upper *= 2.0;  // d2 is bounded by the 1e9 m coordinates: no overflow
+  auto lower_bits = std::uint64_t{0};   // rho = 0, not enough: d2 > 0 here
+  auto upper_bits = std::bit_cast<std::uint64_t>(upper);
+  while (upper_bits - lower_bits > 1) {
+    const std::uint64_t middle = lower_bits + (upper_bits - lower_bits) / 2;
+    (enough(std::bit_cast<double>(middle)) ? upper_bits : lower_bits) = middle;
+  }
+  return std::bit_cast<double>(upper_bits);
 }
 
 }  // namespace
