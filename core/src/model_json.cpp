@@ -1,9 +1,7 @@
 #include "ssch/model_json.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "ssch/atomic_file.hpp"
 #include "ssch/input_file.hpp"

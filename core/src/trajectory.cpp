@@ -1,7 +1,6 @@
 #include "ssch/trajectory.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 

@@ -47,12 +47,13 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
   return out;
 }
 
-void checkReadable(const std::filesystem::path& file, const std::string& source) {
-  checkInputFile(file, std::numeric_limits<std::uint64_t>::max());  // the child's budget limits
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(source + ": cannot open the file");
-  if (in.peek() == std::ifstream::traits_type::eof())
-    throw InputError(source + ": the file is empty");
+/// The file's size, once it is known to be a readable, non-empty regular file.
+std::uint64_t checkReadable(const std::filesystem::path& file, const std::string& source) {
+  // No size limit here: the reader's budgets, which grow with the size, bound what it costs.
+  const std::uint64_t size = checkInputFile(file, std::numeric_limits<std::uint64_t>::max());
+  if (!std::ifstream(file, std::ios::binary)) throw InputError(source + ": cannot open the file");
+  if (size == 0) throw InputError(source + ": the file is empty");
+  return size;
 }
 
 /// What assimp logs (warnings and errors) while it reads one file. Some importers repair broken
@@ -271,12 +272,10 @@ std::size_t LoadedMesh::triangles() const {
 
 LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
   const std::string source = file.string();
-  checkReadable(file, source);
-  std::error_code error;
-  const std::uint64_t size = std::filesystem::file_size(file, error);
+  const std::uint64_t size = checkReadable(file, source);
   ChildBudget budget;  // the memory as kMemoryBase explains; CPU: + 1 s per MiB of the file
-  budget.memory_bytes = kMemoryBase + kMemoryPerFileByte * (error ? 0 : size);
-  budget.cpu_seconds = options.reader_cpu_seconds + static_cast<double>(error ? 0 : size >> 20);
+  budget.memory_bytes = kMemoryBase + kMemoryPerFileByte * size;
+  budget.cpu_seconds = options.reader_cpu_seconds + static_cast<double>(size >> 20);
   // A reader that burns no CPU is blocked, not slow: on a lock that another thread of a library
   // user held when loadMesh forked (child_process.hpp). Ten times the CPU budget in real time
   // leaves room for a machine loaded ten times over.
