@@ -52,6 +52,16 @@ cmp -s "$model" "$work/model.json" || { echo "FAIL out is the model: the model c
 expect "out is the trajectory" "the output of --pairs-out is also the input --trajectory" -- "$check" "$model" --trajectory "$work/traj.csv" --pairs-out "$work/./traj.csv"
 expect "two outputs, one file" "given as the output of both --out and --pairs-out" -- "$check" "$model" --q "$zeros" --out "$work/out.csv" --pairs-out "$work/../$(basename "$work")/out.csv"
 
+# --export-swept names its files after the pairs: none may be an input, and its folder is made
+# before the run (a file in the way used to stop it after the run, with a filesystem error).
+cp "$work/traj.csv" "$work/lHand--rHand.obj"
+expect "swept file is the trajectory" "the output of --export-swept is also the input --trajectory" -- "$check" "$model" --trajectory "$work/lHand--rHand.obj" --export-swept "$work"
+expect "swept folder is a file" "traj.csv/swept: cannot create the folder: Not a directory" -- "$check" "$model" --trajectory "$work/traj.csv" --out "$work/out.csv" --export-swept "$work/traj.csv/swept"
+expect "info export is the model" "the output of --export is also the input model" -- "$info" "$work/model.json" --export "$work/./model.json"
+# A failed export is the only output: no summary before it.
+expect "info export format" "unknown mesh format '.json'" -- "$info" "$model" --export "$work/bodies.json"
+[ -s "$work/stdout" ] && { echo "FAIL info export format: printed $(head -c 200 "$work/stdout")"; failures=$((failures + 1)); }
+
 # And the good path: the whole pair table of one state, closest pair first.
 cases=$((cases + 1))
 if ! "$check" "$model" --q "$zeros" --mode plain --quiet --pairs-out "$work/pairs.csv" ||

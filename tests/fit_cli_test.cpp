@@ -133,6 +133,59 @@ TEST_F(FitCli, AnOutputThatIsAnInputIsRefusedBeforeTheFit) {
   EXPECT_EQ(test::readBytes(mesh.string()), before);
 }
 
+// The mesh files are named after the bodies, which are named after the input files: writing them
+// next to the inputs would replace the meshes with their fits.
+TEST_F(FitCli, MeshOutNeverWritesOverAnInputMesh) {
+  const fs::path mesh = dir_ / "hand.obj";
+  fs::copy_file(ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj", mesh);
+  const std::string before = test::readBytes(mesh.string());
+  const test::ChildResult r =
+      run({mesh.string(), "-o", (dir_ / "m.json").string(), "--mesh-out", dir_.path().string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ssch-fit: " + mesh.string() + ": the output of --mesh-out is also the input " +
+                       "file (" + mesh.string() + ")\n");
+  EXPECT_EQ(test::readBytes(mesh.string()), before);
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
+// A URDF names its meshes: none of them may be an output, used or not (here a visual mesh).
+TEST_F(FitCli, MeshOutNeverWritesOverAMeshOfTheUrdf) {
+  fs::create_directories(dir_ / "meshes");
+  const fs::path mesh = dir_ / "meshes" / "arm.obj";
+  fs::copy_file(ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj", mesh);
+  const fs::path urdf = dir_ / "arm.urdf";
+  std::ofstream(urdf) << "<robot name=\"r\"><link name=\"arm\"><collision><geometry><box "
+                         "size=\"0.1 0.2 0.3\"/></geometry></collision><visual><geometry><mesh "
+                         "filename=\"meshes/arm.obj\"/></geometry></visual></link></robot>\n";
+  const std::string before = test::readBytes(mesh.string());
+  const std::string model = (dir_ / "m.json").string();
+  const test::ChildResult r =
+      run({urdf.string(), "-o", model, "--mesh-out", (dir_ / "meshes").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ssch-fit: " + (dir_ / "meshes" / "arm.obj").string() +
+                       ": the output of --mesh-out is also the input mesh of " + urdf.string() +
+                       " (" + mesh.string() + ")\n");
+  EXPECT_EQ(test::readBytes(mesh.string()), before);
+  // And -o is checked against them too.
+  const test::ChildResult o = run({urdf.string(), "-o", mesh.string()});
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.err, "ssch-fit: " + mesh.string() + ": the output of -o is also the input mesh of " +
+                       urdf.string() + " (" + mesh.string() + ")\n");
+  EXPECT_EQ(test::readBytes(mesh.string()), before);
+}
+
+// A --mesh-out folder that cannot be made is found before the fit, in one line.
+TEST_F(FitCli, AMeshOutFolderThatCannotBeMadeIsRefusedBeforeTheFit) {
+  const std::string good = (ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj").string();
+  std::ofstream(dir_ / "file") << "x";
+  const std::string folder = (dir_ / "file" / "meshes").string();
+  const test::ChildResult r = run({good, "-o", (dir_ / "m.json").string(), "--mesh-out", folder});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ssch-fit: " + folder + ": cannot create the folder: Not a directory\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
 // Bad mesh files (after a good one, so that nothing may be written for that either) are cases of
 // the hostile-input corpus, tests/bad_inputs/cases.txt; here the usage errors.
 TEST_F(FitCli, UsageErrorsExitWithCodeTwo) {

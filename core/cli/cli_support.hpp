@@ -9,9 +9,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 #include "ssch/ssch.hpp"
 #include "ssch/utf8.hpp"
@@ -117,38 +120,50 @@ struct NamedPath {
   std::string path;  ///< empty: not given
 };
 
-/// Whether `a` and `b` are the same file: the same existing file (also through links or another
-/// spelling), or, for a file not there yet, the same absolute path.
-inline bool sameFile(const std::string& a, const std::string& b) {
+/// What identifies the file at `path`: an existing file by its device and inode (so the same file
+/// through links or another spelling is one), a file not there yet by its absolute path.
+inline std::string fileIdentity(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    return "inode " + std::to_string(info.st_dev) + ":" + std::to_string(info.st_ino);
+  }
   std::error_code error;
-  if (std::filesystem::equivalent(a, b, error) && !error) return true;
-  std::error_code error_a, error_b;
-  const auto absolute_a = std::filesystem::weakly_canonical(a, error_a);
-  const auto absolute_b = std::filesystem::weakly_canonical(b, error_b);
-  return !error_a && !error_b && absolute_a == absolute_b;
+  const std::filesystem::path absolute = std::filesystem::weakly_canonical(path, error);
+  return "path " + (error ? path : absolute.string());
 }
 
 /// Refuses an output that names an input or an earlier output, before any work: the run would
 /// overwrite its own input (`ssch-fit box.stl -o box.stl` replaced the mesh with the model) or
-/// one of its outputs with another.
+/// one of its outputs with another. Each path is looked up once (a model of 100 bodies has
+/// thousands of --export-swept files).
 inline void checkOutputsApart(const std::vector<NamedPath>& inputs,
                               const std::vector<NamedPath>& outputs) {
-  for (std::size_t k = 0; k < outputs.size(); ++k) {
-    const NamedPath& out = outputs[k];
+  std::map<std::string, const NamedPath*> input_of;
+  for (const NamedPath& in : inputs) {
+    if (!in.path.empty()) input_of.emplace(fileIdentity(in.path), &in);
+  }
+  std::map<std::string, const NamedPath*> output_of;
+  for (const NamedPath& out : outputs) {
     if (out.path.empty()) continue;
-    for (const NamedPath& in : inputs) {
-      if (!in.path.empty() && sameFile(out.path, in.path)) {
-        throw InputError(out.path + ": the output of " + out.option + " is also the input " +
-                         in.option + " (" + in.path + ")");
-      }
+    const std::string identity = fileIdentity(out.path);
+    if (const auto in = input_of.find(identity); in != input_of.end()) {
+      throw InputError(out.path + ": the output of " + out.option + " is also the input " +
+                       in->second->option + " (" + in->second->path + ")");
     }
-    for (std::size_t j = 0; j < k; ++j) {
-      if (!outputs[j].path.empty() && sameFile(out.path, outputs[j].path)) {
-        throw InputError(out.path + ": given as the output of both " + outputs[j].option + " and " +
-                         out.option);
-      }
+    if (const auto [earlier, fresh] = output_of.emplace(identity, &out); !fresh) {
+      throw InputError(out.path + ": given as the output of both " + earlier->second->option +
+                       " and " + out.option);
     }
   }
+}
+
+/// Creates the folder `dir` of an output option (and its parents) if missing. Throws InputError
+/// naming it when that fails (a file in the way, no permission), where std::filesystem would
+/// throw an error that names no option and ends the tool with code 1.
+inline void createFolder(const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw InputError(dir + ": cannot create the folder: " + error.message());
 }
 
 /// Parses the command line; on a usage error prints one line and returns 2, on --help prints the

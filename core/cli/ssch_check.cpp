@@ -120,15 +120,27 @@ void writePairs(const Checker& checker, const std::string& file) {
   writeFileAtomically(file, csv.str());
 }
 
-void exportSwept(const Checker& checker, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+// The files of --export-swept, one per checked pair, named after its bodies.
+std::vector<std::string> sweptFiles(const Checker& checker, const std::string& dir) {
   MeshFileNames file_names;
+  std::vector<std::string> files;
   for (const BodyPair& pair : checker.pairs()) {
     const std::string a = checker.model().bodies[pair.body_a].name;
     const std::string b = checker.model().bodies[pair.body_b].name;
-    exportMeshes({{a, supportMesh(checker.sweptVolume(pair.volume_a))},
-                  {b, supportMesh(checker.sweptVolume(pair.volume_b))}},
-                 std::filesystem::path(dir) / file_names(a + "--" + b, ".obj"));
+    files.push_back((std::filesystem::path(dir) / file_names(a + "--" + b, ".obj")).string());
+  }
+  return files;
+}
+
+// Each pair's two swept volumes, to `files` (sweptFiles).
+void exportSwept(const Checker& checker, const std::vector<std::string>& files) {
+  for (std::size_t p = 0; p < files.size(); ++p) {
+    const BodyPair& pair = checker.pairs()[p];
+    exportMeshes({{checker.model().bodies[pair.body_a].name,
+                   supportMesh(checker.sweptVolume(pair.volume_a))},
+                  {checker.model().bodies[pair.body_b].name,
+                   supportMesh(checker.sweptVolume(pair.volume_b))}},
+                 files[p]);
   }
 }
 
@@ -268,9 +280,11 @@ std::unique_ptr<Checker> makeChecker(const Model& model, const CheckerSettings& 
 }
 
 int run(const Options& options) {
-  cli::checkOutputsApart(
-      {{"model", options.model}, {"--trajectory", options.trajectory}},
-      {{"--out", options.out}, {"--pairs-out", options.pairs_out}, {"--plot", options.plot}});
+  const std::vector<cli::NamedPath> inputs = {{"model", options.model},
+                                              {"--trajectory", options.trajectory}};
+  std::vector<cli::NamedPath> outputs = {
+      {"--out", options.out}, {"--pairs-out", options.pairs_out}, {"--plot", options.plot}};
+  cli::checkOutputsApart(inputs, outputs);
   const Model model = readModel(options.model);
   CheckerSettings settings;
   settings.intervals.latency = options.latency;
@@ -280,6 +294,14 @@ int run(const Options& options) {
   settings.budget_flops = options.budget_flops;
   const std::unique_ptr<Checker> checker_owner = makeChecker(model, settings, options.model);
   Checker& checker = *checker_owner;
+  // The swept files are named after the pairs, so only now can they be checked.
+  std::vector<std::string> swept_files;
+  if (!options.export_swept.empty()) {
+    swept_files = sweptFiles(checker, options.export_swept);
+    for (const std::string& file : swept_files) outputs.push_back({"--export-swept", file});
+    cli::checkOutputsApart(inputs, outputs);
+    cli::createFolder(options.export_swept);  // now, not after the run
+  }
   const Kinematics& kinematics = checker.kinematics();
   const auto joints = static_cast<std::size_t>(kinematics.jointCount());
 
@@ -319,7 +341,7 @@ int run(const Options& options) {
     for (std::size_t k = 0; k <= closest; ++k) {
       replay.cycle(trajectory.position[k], trajectory.velocity[k], mode);
     }
-    exportSwept(replay, options.export_swept);
+    exportSwept(replay, swept_files);
   }
   if (!options.plot.empty()) plot(model, settings, trajectory, options.plot, options.plot_pair);
 

@@ -36,6 +36,7 @@ struct PairDistance {
 
 int run(const std::string& model_file, const std::string& q_text, int pair_count,
         const std::string& with_body, const std::string& export_file) {
+  cli::checkOutputsApart({{"model", model_file}}, {{"--export", export_file}});
   const Model model = readModel(model_file);
   if (!with_body.empty() &&
       std::none_of(model.bodies.begin(), model.bodies.end(),
@@ -44,6 +45,29 @@ int run(const std::string& model_file, const std::string& q_text, int pair_count
   }
   const Kinematics kinematics(model);
   const std::vector<double> q = parseConfiguration(q_text, kinematics);
+
+  // Bodies at q, each in its lca frame with the other body of a pair: the world frame is used
+  // here only because at a single configuration every frame gives the same distance.
+  std::vector<Pose> world(kinematics.frameCount());
+  kinematics.worldPoses(q, world);
+  std::vector<std::vector<Vec3>> placed;
+  std::vector<int> frame_of;
+  for (const Body& body : model.bodies) {
+    const int frame = kinematics.frameIndex(body.frame);
+    frame_of.push_back(frame);
+    std::vector<Vec3> moved;
+    for (const Vec3& p : body.shape.points()) moved.push_back(world[frame] * p);
+    placed.push_back(std::move(moved));
+  }
+  // Written before anything is printed, so that a failed export is the only output.
+  if (!export_file.empty()) {
+    std::vector<NamedMesh> meshes;
+    for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+      meshes.push_back(
+          {model.bodies[i].name, supportMesh({placed[i], model.bodies[i].shape.radius()})});
+    }
+    exportMeshes(meshes, export_file);
+  }
 
   std::size_t points = 0;
   for (const Body& body : model.bodies) points += body.shape.size();
@@ -64,19 +88,6 @@ int run(const std::string& model_file, const std::string& q_text, int pair_count
   }
   std::printf("%-12s %-10s %6zu %10s %12.4f\n\n", "total", "", points, "", 1e3 * total);
 
-  // Bodies at q, each in its lca frame with the other body of a pair: the world frame is used
-  // here only because at a single configuration every frame gives the same distance.
-  std::vector<Pose> world(kinematics.frameCount());
-  kinematics.worldPoses(q, world);
-  std::vector<std::vector<Vec3>> placed;
-  std::vector<int> frame_of;
-  for (const Body& body : model.bodies) {
-    const int frame = kinematics.frameIndex(body.frame);
-    frame_of.push_back(frame);
-    std::vector<Vec3> moved;
-    for (const Vec3& p : body.shape.points()) moved.push_back(world[frame] * p);
-    placed.push_back(std::move(moved));
-  }
   auto ignored = [&](const std::string& a, const std::string& b) {
     return std::any_of(model.ignore_pairs.begin(), model.ignore_pairs.end(), [&](const auto& p) {
       return (p.body_a == a && p.body_b == b) || (p.body_a == b && p.body_b == a);
@@ -108,13 +119,7 @@ int run(const std::string& model_file, const std::string& q_text, int pair_count
   }
 
   if (!export_file.empty()) {
-    std::vector<NamedMesh> meshes;
-    for (std::size_t i = 0; i < model.bodies.size(); ++i) {
-      meshes.push_back(
-          {model.bodies[i].name, supportMesh({placed[i], model.bodies[i].shape.radius()})});
-    }
-    exportMeshes(meshes, export_file);
-    std::printf("\nwrote %zu body meshes at q to %s\n", meshes.size(), export_file.c_str());
+    std::printf("\nwrote %zu body meshes at q to %s\n", model.bodies.size(), export_file.c_str());
   }
   return 0;
 }

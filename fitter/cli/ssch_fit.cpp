@@ -145,6 +145,9 @@ struct Plan {
   std::vector<fit::BodyInput> bodies;
   std::vector<fit::BodyPoints> points;  ///< prepared bodies, one per entry of `bodies`
   std::vector<std::string> warnings;
+  /// The files read beyond the command line's: for a robot, each mesh its URDF names (used or
+  /// not: writing over any of them would damage the robot's package).
+  std::vector<ssch::cli::NamedPath> inputs;
 };
 
 fit::SplitMode splitMode(const Settings& settings, bool urdf) {
@@ -171,6 +174,13 @@ Plan robotPlan(const Settings& settings, const fit::FitConfig& config) {
   options.acceleration = settings.acceleration;
   options.deceleration = settings.deceleration;
   Plan plan;
+  for (const fit::UrdfLink& link : robot.links) {
+    for (const auto* elements : {&link.collision, &link.visual}) {
+      for (const fit::UrdfGeometry& element : *elements) {
+        if (!element.file.empty()) plan.inputs.push_back({"mesh of " + file, element.file});
+      }
+    }
+  }
   plan.robot = fit::robotInput(robot, options);
   plan.name = plan.robot->model.name;
   plan.bodies = std::move(plan.robot->bodies);
@@ -239,12 +249,26 @@ int run(const Settings& settings) {
   const fit::FitConfig config =
       settings.config.empty() ? fit::FitConfig{} : fit::readFitConfig(settings.config);
   Plan plan = urdf ? robotPlan(settings, config) : meshPlan(settings, config);
+  // The mesh files are named after the bodies, so only now can they be checked against the
+  // inputs (`ssch-fit meshes/*.obj --mesh-out meshes` would write over the meshes).
+  std::vector<ssch::cli::NamedPath> outputs = {{"-o", settings.output}};
+  if (!settings.mesh_out.empty()) {
+    MeshFileNames file_names;
+    for (const fit::BodyInput& body : plan.bodies) {
+      const std::filesystem::path mesh =
+          std::filesystem::path(settings.mesh_out) / file_names(body.name, ".obj");
+      outputs.push_back({"--mesh-out", mesh.string()});
+    }
+  }
+  inputs.insert(inputs.end(), plan.inputs.begin(), plan.inputs.end());
+  ssch::cli::checkOutputsApart(inputs, outputs);
   for (const fit::BodyInput& body : plan.bodies) {
     const std::string context =
         urdf ? settings.inputs.front() + ": body '" + body.name + "' (" + body.source + ")"
              : body.source;
     plan.points.push_back(fit::prepareBody(body.vertices, context));
   }
+  if (!settings.mesh_out.empty()) ssch::cli::createFolder(settings.mesh_out);  // before the fit
   for (const std::string& warning : plan.warnings) {
     std::cerr << cli::errorLine("ssch-fit", "warning: " + warning);
   }
@@ -300,12 +324,9 @@ int run(const Settings& settings) {
     for (Body& body : model.bodies) body.fit.erase("seconds");
   }
   if (!settings.mesh_out.empty()) {
-    const std::filesystem::path dir(settings.mesh_out);
-    std::filesystem::create_directories(dir);
-    MeshFileNames file_names;
-    for (const fit::NamedBody& entry : bodies) {
-      exportMeshes({{entry.name, supportMesh(entry.body.shape.view())}},
-                   dir / file_names(entry.name, ".obj"));
+    for (std::size_t i = 0; i < count; ++i) {
+      exportMeshes({{bodies[i].name, supportMesh(bodies[i].body.shape.view())}},
+                   outputs[i + 1].path);
     }
   }
   writeModel(model, settings.output);
