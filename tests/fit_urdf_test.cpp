@@ -381,6 +381,11 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
        robot(R"(<link name="a"><collision><geometry><box size="0.1 -1 0.1"/></geometry>)"
              R"(</collision></link>)"),
        "link 'a' collision 0: the box size must be positive"},
+      // urdfdom accepts empty names; the model cannot name such a frame or joint.
+      {"empty_joint_name",
+       robot(ab + R"(<joint name="" type="fixed"><parent link="a"/><child link="b"/></joint>)"),
+       "line 3: a joint with an empty name"},
+      {"empty_link_name", robot(R"(<link name=""/>)"), "line 3: a link with an empty name"},
   };
   for (const Case& c : cases) {
     const fs::path file = write(c.name + ".urdf", c.text);
@@ -439,6 +444,48 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
   applyJointSettings(input.model, parseFitConfig(R"({"joints": {"j": {"velocity": 2}}})", "c"),
                      novel.string());
   EXPECT_EQ(input.model.frames[1].joint->velocity, 2.0);
+  // A config's sweep operator that does not fit the joint's type is the config's fault.
+  EXPECT_EQ(
+      errorOf([&] {
+        applyJointSettings(
+            input.model,
+            parseFitConfig(R"({"joints": {"j": {"velocity": 2, "sweep": "trans1"}}})", "cfg.json"),
+            novel.string());
+      }),
+      "cfg.json: joint 'j': sweep operator trans1 does not fit a continuous joint");
+  // And what the model cannot hold is found before the fit, naming the URDF: a chain of 1001
+  // joints is deeper than kMaxFrameDepth.
+  std::string links = "<link name=\"l0\"/>";
+  std::string chain;
+  for (int k = 1; k <= kMaxFrameDepth + 1; ++k) {
+    links += "<link name=\"l" + std::to_string(k) + "\"/>";
+    chain += "<joint name=\"j" + std::to_string(k) + "\" type=\"revolute\"><parent link=\"l" +
+             std::to_string(k - 1) + "\"/><child link=\"l" + std::to_string(k) + "\"/>" + limit +
+             "</joint>";
+  }
+  const fs::path deep = write("deep.urdf", robot(links + chain));
+  RobotInput deep_input = robotInput(loadUrdf(deep), {});
+  EXPECT_EQ(errorOf([&] { applyJointSettings(deep_input.model, {}, deep.string()); }),
+            deep.string() + ": /frames/1001: frame 'l1001' is deeper than 1000 levels in the " +
+                "frame tree");
+}
+
+// An axis is a direction: "1e200 0 0" is the x axis, though its norm overflows.
+TEST_F(FitUrdf, AxesOfAnyFiniteLengthAreTheirDirection) {
+  for (const std::string axis : {"1e200 0 0", "1e-8 1e-8 0", "3 4 0"}) {
+    const fs::path file = write("axis.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>)"
+                                             R"(<joint name="j" type="revolute"><parent link="a"/>)"
+                                             R"(<child link="b"/><axis xyz=")" +
+                                                 axis +
+                                                 R"("/><limit lower="-1" upper="1" velocity="1")"
+                                                 R"( effort="1"/></joint></robot>)");
+    const UrdfRobot robot = loadUrdf(file);
+    const Vec3 expected = axis == "3 4 0"         ? Vec3(0.6, 0.8, 0.0)
+                          : axis == "1e-8 1e-8 0" ? Vec3(1.0, 1.0, 0.0).normalized()
+                                                  : Vec3::UnitX();
+    EXPECT_LT((robot.joints.at(0).axis - expected).norm(), 1e-15) << axis;
+    EXPECT_NEAR(robot.joints.at(0).axis.norm(), 1.0, 1e-15) << axis;
+  }
 }
 
 TEST(FitConfigTest, ParsesAndRefusesWithOneLineErrors) {

@@ -94,9 +94,7 @@ void validateJoint(const Joint& joint, const std::string& source, const std::str
   if (joint.sweep.kind == SweepOperator::Kind::kCircS && joint.sweep.segments > 8) {
     fail(source, where + "/sweep", "circS:N supports N <= 8");
   }
-  const bool rotary_sweep = joint.sweep.kind != SweepOperator::Kind::kTrans1 &&
-                            joint.sweep.kind != SweepOperator::Kind::kTrans2;
-  if (rotary_sweep != isRotation(joint.type)) {
+  if (!sweepFits(joint.sweep, joint.type)) {
     fail(
         source, where + "/sweep",
         "operator " + toString(joint.sweep) + " does not fit a " + toString(joint.type) + " joint");
@@ -104,6 +102,12 @@ void validateJoint(const Joint& joint, const std::string& source, const std::str
 }
 
 }  // namespace
+
+bool sweepFits(const SweepOperator& op, JointType type) {
+  const bool rotary =
+      op.kind != SweepOperator::Kind::kTrans1 && op.kind != SweepOperator::Kind::kTrans2;
+  return rotary == isRotation(type);
+}
 
 void validateModel(const Model& model, const std::string& source) {
   if (model.frames.empty()) fail(source, "/frames", "expected at least one frame");
@@ -157,7 +161,8 @@ void validateModel(const Model& model, const std::string& source) {
     }
     if (depth > kMaxFrameDepth) {
       fail(source, framePath(i),
-           "frame tree deeper than " + std::to_string(kMaxFrameDepth) + " levels");
+           "frame '" + frame.name + "' is deeper than " + std::to_string(kMaxFrameDepth) +
+               " levels in the frame tree");
     }
   }
   for (std::size_t i = 0; i < model.frames.size(); ++i) {

@@ -152,8 +152,10 @@ std::string childLink(const TiXmlElement& joint, const char* tag) {
   return link == nullptr ? std::string() : std::string(link);
 }
 
-/// Malformed XML gives an empty outline; urdfdom then says what is wrong with it.
-Outline readOutline(const std::string& text) {
+/// Malformed XML gives an empty outline; urdfdom then says what is wrong with it. A link or joint
+/// named "" is refused here (InputError naming `source` and the line): urdfdom accepts it, and the
+/// model cannot name such a frame or joint.
+Outline readOutline(const std::string& text, const std::string& source) {
   Outline outline;
   TiXmlDocument document;
   document.Parse(text.c_str());
@@ -164,6 +166,10 @@ Outline readOutline(const std::string& text) {
     const char* name = e->Attribute("name");
     if (name == nullptr) continue;
     const std::string tag = e->Value();
+    if (*name == '\0' && (tag == "link" || tag == "joint")) {
+      throw InputError(source + ": line " + std::to_string(e->Row()) + ": a " + tag +
+                       " with an empty name");
+    }
     if (tag == "link") {
       outline.links.push_back({name, childCount(*e, "collision"), childCount(*e, "visual")});
     }
@@ -386,7 +392,9 @@ UrdfJoint toJoint(const urdf::Joint& joint, const std::string& source) {
   const Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
   if (!axis.allFinite()) throw InputError(where + ": the axis is not finite");
   if (axis.norm() < 1e-9) throw InputError(where + ": the axis is zero");
-  out.axis = axis.normalized();
+  // Scaled to its largest component first: the norm of "1e200 0 0" overflows to inf, and the
+  // axis, a direction, would normalise to zero.
+  out.axis = (axis / axis.cwiseAbs().maxCoeff()).normalized();
   if (joint.limits) {
     const urdf::JointLimits& limits = *joint.limits;
     if (out.type != "continuous") {
@@ -499,7 +507,7 @@ UrdfRobot loadUrdf(const std::filesystem::path& file, const PackagePaths& packag
     throw InputError(source + ": line " + std::to_string(line) + ": elements nested deeper than " +
                      std::to_string(kMaxXmlDepth) + " levels");
   }
-  const Outline outline = readOutline(text);
+  const Outline outline = readOutline(text, source);
   checkJointTree(outline, source);
   urdf::ModelInterfaceSharedPtr model;
   std::string parse_errors;  // urdfdom logs an element it cannot parse and may drop it (below)

@@ -206,6 +206,11 @@ void applyJointSettings(Model& model, const FitConfig& config, const std::string
     if (auto it = config.joints.find(joint->name); it != config.joints.end()) {
       const JointSettings& s = it->second;
       if (s.sweep) {
+        if (!sweepFits(*s.sweep, joint->type)) {
+          throw InputError(config.source + ": joint '" + joint->name + "': sweep operator " +
+                           toString(*s.sweep) + " does not fit a " + toString(joint->type) +
+                           " joint");
+        }
         joint->sweep = *s.sweep;
         has_sweep[i] = true;
       }
@@ -221,6 +226,9 @@ void applyJointSettings(Model& model, const FitConfig& config, const std::string
     }
   }
   applyDefaultSweeps(model, has_sweep);
+  // Now, before the fit, and naming the URDF: what the model cannot hold (a tree deeper than
+  // kMaxFrameDepth) would otherwise be found after the fit and be reported under the robot's name.
+  validateModel(model, urdf_source);
 }
 
 Model robotModel(const Model& frames, const std::vector<BodyInput>& inputs,

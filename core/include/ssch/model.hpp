@@ -26,6 +26,9 @@ std::string toString(const SweepOperator& op);
 std::optional<JointType> parseJointType(const std::string& text);
 std::string toString(JointType type);
 
+/// Whether `op` sweeps a joint of `type`: circ* a revolute or continuous one, trans* a prismatic.
+bool sweepFits(const SweepOperator& op, JointType type);
+
 struct Mimic {
   std::string joint;  ///< the master joint: q = multiplier * q_master + offset
   double multiplier = 1.0;

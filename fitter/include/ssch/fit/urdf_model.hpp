@@ -63,8 +63,10 @@ struct RobotInput {
 RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options);
 
 /// Applies the config's joint settings, then DESIGN.md's default sweep operator to every joint
-/// the config gives none (applyDefaultSweeps, model.hpp). Throws InputError naming the URDF and
-/// the joint when a joint is left without a velocity limit.
+/// the config gives none (applyDefaultSweeps, model.hpp), and validates the frames (validateModel).
+/// Throws InputError naming the config and the joint for a sweep operator that does not fit the
+/// joint's type, and naming the URDF (and the joint) when a joint is left without a velocity limit
+/// or the frames are not a valid model.
 void applyJointSettings(Model& model, const FitConfig& config, const std::string& urdf_source);
 
 /// The finished model: the frames of `model`, one body per input with its fit block, and the
