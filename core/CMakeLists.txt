@@ -8,6 +8,7 @@ add_library(ssch_core
   src/mesh_export.cpp
   src/atomic_file.cpp
   src/input_file.cpp
+  src/json_text.cpp
   src/model.cpp
   src/model_json.cpp
   src/kinematics.cpp

@@ -512,7 +512,14 @@ TEST(FitConfigTest, ParsesAndRefusesWithOneLineErrors) {
       {R"({"joints": {"j": {"acceleration": -1}}})",
        "c.json: /joints/j/acceleration: expected a positive number"},
       {R"({"joints": {"j": {"swep": "circ1"}}})", "c.json: /joints/j/swep: unknown field"},
-      {"{", "c.json: not valid JSON"},
+      {"{", "c.json: invalid JSON at line 1, column 2: syntax error while parsing object key"},
+      {R"({"bodies": {"a": {"points": 18446744073709551615}}})",
+       "c.json: /bodies/a/points: expected an integer in 1..16, \"auto\" or \"auto:TOL\", got "
+       "'18446744073709551615'"},
+      {R"({"joints": {"j": {"velocity": 1e400}}})",
+       "c.json: invalid JSON: number overflow parsing '1e400'"},
+      {std::string("{\"joints\":\n {\0}", 15),
+       "c.json: invalid JSON at line 2, column 3: a NUL byte"},
   };
   for (const auto& [text, expected] : bad) {
     try {

@@ -168,7 +168,7 @@ TEST_P(ModelJsonErrors, GiveOneClearLine) {
 
 const Malformed kMalformed[] = {
     {"syntax", R"("units": "m",)", R"("units": "m",,)",
-     "arm.json: invalid JSON at line 2, column 70: syntax error while parsing object key - "
+     "arm.json: invalid JSON at line 2, column 69: syntax error while parsing object key - "
      "unexpected ','; expected string literal"},
     {"version 2", R"("version": 1)", R"("version": 2)",
      "arm.json: /version: expected version 1 (the only one supported), got number 2"},

@@ -5,6 +5,7 @@
 
 #include "ssch/atomic_file.hpp"
 #include "ssch/input_file.hpp"
+#include "ssch/json_text.hpp"
 
 namespace ssch {
 namespace {
@@ -229,20 +230,6 @@ void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep) {
 
 namespace {
 
-std::string errorPosition(const std::string& text, std::size_t byte) {
-  std::size_t line = 1;
-  std::size_t column = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 OrderedJson vec3Json(const Vec3& v) {
   return OrderedJson::array({v.x(), v.y(), v.z()});
 }
@@ -254,22 +241,7 @@ OrderedJson optionalJson(const std::optional<double>& x) {
 }  // namespace
 
 Model parseModel(const std::string& text, const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // "[json.exception.parse_error.101] parse error at line L, column C: <problem>"; the problem
-    // may quote the input read so far ("last read: '...'"), which can hold ": " itself.
-    std::string what = e.what();
-    const auto colon = what.find(": ");
-    throw InputError(source + ": invalid JSON at " + errorPosition(text, e.byte) + ": " +
-                     (colon == std::string::npos ? what : what.substr(colon + 2)));
-  } catch (const Json::exception& e) {  // e.g. out_of_range for a number beyond double's range
-    const std::string what = e.what();
-    const auto bracket = what.find("] ");
-    throw InputError(source + ": invalid JSON: " +
-                     (bracket == std::string::npos ? what : what.substr(bracket + 2)));
-  }
+  const Json root = parseJsonText(text, source);
   const Reader in(source);
   in.object(root, "");
   const Json& format = in.required(root, "", "format");

@@ -6,6 +6,7 @@
 
 #include "ssch/fit/fitter.hpp"
 #include "ssch/input_file.hpp"
+#include "ssch/json_text.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -59,12 +60,7 @@ double finiteNumber(const Json& value, const std::string& source, const std::str
 }  // namespace
 
 FitConfig parseFitConfig(const std::string& text, const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InputError(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
+  const Json root = parseJsonText(text, source);
   FitConfig config;
   config.source = source;
   object(root, source, "", {"bodies", "joints"});
@@ -78,7 +74,7 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source) {
                                      ", \"auto\" or \"auto:TOL\"";
         std::string spec;
         if (points->is_number_integer()) {
-          spec = std::to_string(points->get<long long>());
+          spec = points->dump();  // as written: get<long long> made 2^64 - 1 "-1"
         } else if (points->is_string()) {
           spec = points->get<std::string>();
           if (spec.rfind("auto", 0) != 0) fail(source, path + "/points", expected);
