@@ -30,6 +30,12 @@ TEST(Ssch, ErrorNamesTheContextAndTheProblem) {
   }
 }
 
+// what() is a C string: a NUL quoted from hostile input would end the message there.
+TEST(InputErrorTest, ANulByteInTheMessageIsShownNotTheEnd) {
+  EXPECT_STREQ(InputError(std::string("f.csv: 'a\0b\0'", 13)).what(), "f.csv: 'a\\x00b\\x00'");
+  EXPECT_STREQ(InputError("plain").what(), "plain");
+}
+
 TEST(Ssch, SupportPicksTheExtremePointWithLowestIndexOnTies) {
   const std::vector<Vec3> points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-2, 0, 0}};
   EXPECT_EQ(supportIndex(points, Vec3(1, 0, 0)), 1u);

@@ -92,5 +92,25 @@ TEST(Utf8, WholeTextFunctionsAgreeWithTheDecoderOnRandomStrings) {
   EXPECT_LT(valid, 18000u);
 }
 
+// An excerpt is whole up to its limit, and past it is cut before a character, never inside one.
+TEST(Utf8, ExcerptsCutAtCharacterBoundaries) {
+  EXPECT_EQ(excerpt("abc", 3), "abc");
+  EXPECT_EQ(excerpt("abcd", 3), "abc... (4 bytes)");
+  const std::string robot = "\xF0\x9F\xA4\x96";  // U+1F916, four bytes
+  for (std::size_t limit = 0; limit < 12; ++limit) {
+    const std::string text = "ab" + robot + robot;
+    const std::string cut = excerpt(text, limit);
+    const std::size_t kept = limit < 2 ? limit : limit < 6 ? 2 : limit < 10 ? 6 : 10;
+    if (kept == text.size()) {
+      EXPECT_EQ(cut, text) << limit;
+    } else {
+      EXPECT_EQ(cut, text.substr(0, kept) + "... (10 bytes)") << limit;
+    }
+    EXPECT_EQ(firstInvalidUtf8(cut), std::string_view::npos) << limit;
+  }
+  // Bytes that are no UTF-8 at all are cut within three bytes of the limit.
+  EXPECT_EQ(excerpt(std::string(10, '\x80'), 5), std::string(2, '\x80') + "... (10 bytes)");
+}
+
 }  // namespace
 }  // namespace ssch

@@ -4,6 +4,8 @@
 #include <map>
 #include <set>
 
+#include "ssch/utf8.hpp"
+
 namespace ssch {
 
 std::optional<SweepOperator> parseSweepOperator(const std::string& text) {
@@ -66,6 +68,15 @@ namespace {
   throw InputError(source + ": " + where + ": " + problem);
 }
 
+/// A name from the model file, quoted for a message (at most 60 bytes of it: excerpt, utf8.hpp).
+std::string quoted(const std::string& name) {
+  // Appended, not "'" + excerpt(name) + "'": GCC 12 reports a false -Wrestrict on that.
+  std::string text = "'";
+  text += excerpt(name);
+  text += '\'';
+  return text;
+}
+
 std::string framePath(std::size_t i) {
   return "/frames/" + std::to_string(i);
 }
@@ -119,7 +130,7 @@ void validateModel(const Model& model, const std::string& source) {
     const Frame& frame = model.frames[i];
     if (frame.name.empty()) fail(source, framePath(i) + "/name", "expected a non-empty name");
     if (!frame_index.emplace(frame.name, i).second) {
-      fail(source, framePath(i) + "/name", "duplicate frame name '" + frame.name + "'");
+      fail(source, framePath(i) + "/name", "duplicate frame name " + quoted(frame.name));
     }
     if (!frame.origin.xyz.allFinite() || !frame.origin.rpy.allFinite()) {
       fail(source, framePath(i) + "/origin", "expected finite numbers");
@@ -129,7 +140,7 @@ void validateModel(const Model& model, const std::string& source) {
       validateJoint(*frame.joint, source, framePath(i) + "/joint");
       if (!joint_index.emplace(frame.joint->name, i).second) {
         fail(source, framePath(i) + "/joint/name",
-             "duplicate joint name '" + frame.joint->name + "'");
+             "duplicate joint name " + quoted(frame.joint->name));
       }
     }
   }
@@ -143,7 +154,7 @@ void validateModel(const Model& model, const std::string& source) {
     if (frame.parent.empty()) {
       if (frame.joint) fail(source, framePath(i) + "/joint", "the root frame cannot have a joint");
     } else if (!frame_index.count(frame.parent)) {
-      fail(source, framePath(i) + "/parent", "unknown frame '" + frame.parent + "'");
+      fail(source, framePath(i) + "/parent", "unknown frame " + quoted(frame.parent));
     }
   }
   for (std::size_t i = 0; i < model.frames.size(); ++i) {
@@ -156,12 +167,12 @@ void validateModel(const Model& model, const std::string& source) {
       at = frame_index.at(model.frames[at].parent);
       if (++depth > static_cast<int>(model.frames.size())) {
         fail(source, framePath(i) + "/parent",
-             "the frame tree has a cycle through '" + frame.name + "'");
+             "the frame tree has a cycle through " + quoted(frame.name));
       }
     }
     if (depth > kMaxFrameDepth) {
       fail(source, framePath(i),
-           "frame '" + frame.name + "' is deeper than " + std::to_string(kMaxFrameDepth) +
+           "frame " + quoted(frame.name) + " is deeper than " + std::to_string(kMaxFrameDepth) +
                " levels in the frame tree");
     }
   }
@@ -171,12 +182,13 @@ void validateModel(const Model& model, const std::string& source) {
     const std::string where = framePath(i) + "/joint/mimic/joint";
     const auto master = joint_index.find(joint->mimic->joint);
     if (master == joint_index.end()) {
-      fail(source, where, "unknown joint '" + joint->mimic->joint + "'");
+      fail(source, where, "unknown joint " + quoted(joint->mimic->joint));
     }
     if (master->second == i) fail(source, where, "a joint cannot mimic itself");
     if (model.frames[master->second].joint->mimic) {
-      fail(source, where,
-           "joint '" + joint->mimic->joint + "' is itself a mimic (chains are not supported)");
+      fail(
+          source, where,
+          "joint " + quoted(joint->mimic->joint) + " is itself a mimic (chains are not supported)");
     }
     if (!std::isfinite(joint->mimic->multiplier) || !std::isfinite(joint->mimic->offset)) {
       fail(source, framePath(i) + "/joint/mimic", "expected finite multiplier and offset");
@@ -189,17 +201,17 @@ void validateModel(const Model& model, const std::string& source) {
     const std::string where = "/bodies/" + std::to_string(i);
     if (body.name.empty()) fail(source, where + "/name", "expected a non-empty name");
     if (!body_names.insert(body.name).second) {
-      fail(source, where + "/name", "duplicate body name '" + body.name + "'");
+      fail(source, where + "/name", "duplicate body name " + quoted(body.name));
     }
     if (!frame_index.count(body.frame)) {
-      fail(source, where + "/frame", "unknown frame '" + body.frame + "'");
+      fail(source, where + "/frame", "unknown frame " + quoted(body.frame));
     }
   }
   for (std::size_t i = 0; i < model.ignore_pairs.size(); ++i) {
     const IgnorePair& pair = model.ignore_pairs[i];
     const std::string where = "/ignore_pairs/" + std::to_string(i);
     for (const std::string* name : {&pair.body_a, &pair.body_b}) {
-      if (!body_names.count(*name)) fail(source, where, "unknown body '" + *name + "'");
+      if (!body_names.count(*name)) fail(source, where, "unknown body " + quoted(*name));
     }
     if (pair.body_a == pair.body_b) fail(source, where, "a pair needs two different bodies");
   }

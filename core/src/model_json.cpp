@@ -6,6 +6,7 @@
 #include "ssch/atomic_file.hpp"
 #include "ssch/input_file.hpp"
 #include "ssch/json_text.hpp"
+#include "ssch/utf8.hpp"
 
 namespace ssch {
 namespace {
@@ -20,9 +21,7 @@ std::string describe(const Json& value) {
     case Json::value_t::boolean:
       return std::string("boolean ") + (value.get<bool>() ? "true" : "false");
     case Json::value_t::string: {
-      std::string text = value.get<std::string>();
-      if (text.size() > 40) text = text.substr(0, 40) + "...";
-      return "string \"" + text + "\"";
+      return "string \"" + excerpt(value.get<std::string>(), 40) + "\"";
     }
     case Json::value_t::array:
       return "an array of " + std::to_string(value.size());

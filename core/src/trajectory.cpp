@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ssch/input_file.hpp"
+#include "ssch/utf8.hpp"
 
 namespace ssch {
 namespace {
@@ -31,10 +32,10 @@ double parseNumber(const std::string& cell, const std::string& where) {
     used = 0;
   }
   if (cell.empty() || used != cell.size()) {
-    throw InputError(where + ": expected a number, got '" + cell + "'");
+    throw InputError(where + ": expected a number, got '" + excerpt(cell) + "'");
   }
   if (!std::isfinite(value))
-    throw InputError(where + ": expected a finite number, got '" + cell + "'");
+    throw InputError(where + ": expected a finite number, got '" + excerpt(cell) + "'");
   return value;
 }
 
@@ -42,7 +43,10 @@ double parseNumber(const std::string& cell, const std::string& where) {
 
 Trajectory parseTrajectory(const std::string& text, const std::string& source,
                            const Kinematics& kinematics) {
-  std::stringstream in(text);
+  // A UTF-8 byte order mark, which spreadsheets write, is no part of the header.
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  std::stringstream in(text.rfind(kByteOrderMark, 0) == 0 ? text.substr(kByteOrderMark.size())
+                                                          : text);
   std::string line;
   int line_number = 0;
   auto at = [&](int line_no) { return source + ":" + std::to_string(line_no); };
@@ -55,7 +59,8 @@ Trajectory parseTrajectory(const std::string& text, const std::string& source,
   if (header.empty())
     throw InputError(source + ": the file is empty (expected a header t,<joints...>)");
   if (header[0] != "t") {
-    throw InputError(at(line_number) + ": the first column must be 't', got '" + header[0] + "'");
+    throw InputError(at(line_number) + ": the first column must be 't', got '" +
+                     excerpt(header[0]) + "'");
   }
   const int joints = kinematics.jointCount();
   std::vector<int> position_column(joints, -1);
@@ -66,11 +71,13 @@ Trajectory parseTrajectory(const std::string& text, const std::string& source,
     if (is_velocity) name.resize(name.size() - 4);
     const int j = kinematics.jointIndex(name);
     if (j < 0) {
-      throw InputError(at(line_number) + ": column " + std::to_string(c + 1) + " '" + header[c] +
-                       "' is not an independent joint of the model");
+      throw InputError(at(line_number) + ": column " + std::to_string(c + 1) + " '" +
+                       excerpt(header[c]) + "' is not an independent joint of the model");
     }
     int& column = is_velocity ? velocity_column[j] : position_column[j];
-    if (column >= 0) throw InputError(at(line_number) + ": duplicate column '" + header[c] + "'");
+    if (column >= 0) {
+      throw InputError(at(line_number) + ": duplicate column '" + excerpt(header[c]) + "'");
+    }
     column = static_cast<int>(c);
   }
   for (int j = 0; j < joints; ++j) {
@@ -94,17 +101,18 @@ Trajectory parseTrajectory(const std::string& text, const std::string& source,
     }
     const double t = parseNumber(cells[0], at(line_number) + ": column t");
     if (!trajectory.time.empty() && !(t > trajectory.time.back())) {
-      throw InputError(at(line_number) + ": time " + cells[0] +
+      throw InputError(at(line_number) + ": time " + excerpt(cells[0]) +
                        " does not increase (times must be strictly increasing)");
     }
     std::vector<double> q(joints);
     std::vector<double> qd(joints, 0.0);
     for (int j = 0; j < joints; ++j) {
-      q[j] = parseNumber(cells[position_column[j]],
-                         at(line_number) + ": column '" + header[position_column[j]] + "'");
+      q[j] = parseNumber(cells[position_column[j]], at(line_number) + ": column '" +
+                                                        excerpt(header[position_column[j]]) + "'");
       if (velocity_column[j] >= 0) {
-        qd[j] = parseNumber(cells[velocity_column[j]],
-                            at(line_number) + ": column '" + header[velocity_column[j]] + "'");
+        qd[j] =
+            parseNumber(cells[velocity_column[j]],
+                        at(line_number) + ": column '" + excerpt(header[velocity_column[j]]) + "'");
       }
     }
     trajectory.time.push_back(t);

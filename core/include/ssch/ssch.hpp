@@ -22,7 +22,19 @@ using Vec3 = Eigen::Vector3d;
 /// place of the problem; command-line tools print it and exit with code 2.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// A NUL byte in `message` (quoted hostile input) becomes the four characters "\x00": what()
+  /// is a C string, so the message would end there.
+  explicit InputError(const std::string& message) : std::runtime_error(withoutNul(message)) {}
+  explicit InputError(const char* message) : std::runtime_error(message) {}
+
+ private:
+  static std::string withoutNul(std::string message) {
+    for (std::size_t at = message.find('\0'); at != std::string::npos;
+         at = message.find('\0', at + 4)) {
+      message.replace(at, 1, "\\x00");
+    }
+    return message;
+  }
 };
 
 /// A non-owning view of an SSCH. `points` must stay valid while the view is used.

@@ -22,4 +22,9 @@ std::size_t firstInvalidUtf8(std::string_view text);
 /// more often; uniqueness is still the caller's concern).
 std::string replaceInvalidUtf8(std::string_view text);
 
+/// `text` for quoting in a message: whole if at most `max_bytes` long, else its first bytes up
+/// to `max_bytes`, cut at a character boundary, then "... (N bytes)". A 10 MB CSV header cell
+/// was echoed whole in its error line.
+std::string excerpt(std::string_view text, std::size_t max_bytes = 60);
+
 }  // namespace ssch
