@@ -266,6 +266,10 @@ std::filesystem::path resolveMesh(const std::string& filename,
                                   const PackagePaths& packages, std::string& problem) {
   constexpr std::string_view kPackage = "package://";
   constexpr std::string_view kFile = "file://";
+  if (filename.empty()) {  // would resolve to the URDF's folder, or to nothing
+    problem = "the filename is empty";
+    return {};
+  }
   if (filename.rfind(kPackage, 0) == 0) {
     const std::string rest = filename.substr(kPackage.size());
     const std::size_t slash = rest.find('/');
