@@ -11,7 +11,10 @@ set(SSCH_FUZZ_SEEDS_trajectory ${PROJECT_SOURCE_DIR}/data/humanoid/hands-approac
 set(SSCH_FUZZ_SEEDS_gjk ${CMAKE_CURRENT_SOURCE_DIR}/seeds/gjk)
 set(SSCH_FUZZ_SEEDS_urdf ${PROJECT_SOURCE_DIR}/data/humanoid/humanoid.urdf
                          ${PROJECT_SOURCE_DIR}/tests/bad_inputs/urdf ${CMAKE_CURRENT_SOURCE_DIR}/seeds/urdf)
-set(SSCH_FUZZ_NAMES model_json trajectory gjk urdf)
+# Answers as encodeMeshAnswer writes them (little-endian, x86-64): a tetrahedron; two named parts
+# with ignored points and lines; no parts.
+set(SSCH_FUZZ_SEEDS_mesh_answer ${CMAKE_CURRENT_SOURCE_DIR}/seeds/mesh_answer)
+set(SSCH_FUZZ_NAMES model_json trajectory gjk urdf mesh_answer)
 
 # The fixed meshes that every mesh element of a fuzzed URDF is redirected to (fuzz_urdf.cpp).
 # Any filename goes to a usable one: a box, two assimp nodes, the segment and polygon fallbacks
@@ -52,8 +55,10 @@ foreach(name IN LISTS SSCH_FUZZ_NAMES)
   target_link_libraries(${target} PRIVATE ssch::core ssch_warnings)
   target_compile_definitions(${target}
                              PRIVATE SSCH_HUMANOID_MODEL="${PROJECT_SOURCE_DIR}/data/humanoid/model.json")
-  if(name STREQUAL "urdf")
+  if(name MATCHES "^(urdf|mesh_answer)$")
     target_link_libraries(${target} PRIVATE ssch::fit)
+  endif()
+  if(name STREQUAL "urdf")
     target_compile_definitions(${target} PRIVATE
                                SSCH_FUZZ_URDF_MESHES="${CMAKE_CURRENT_BINARY_DIR}/urdf_meshes.txt"
                                SSCH_HUMANOID_DIR="${PROJECT_SOURCE_DIR}/data/humanoid")
