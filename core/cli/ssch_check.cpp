@@ -294,14 +294,6 @@ int run(const Options& options) {
   settings.budget_flops = options.budget_flops;
   const std::unique_ptr<Checker> checker_owner = makeChecker(model, settings, options.model);
   Checker& checker = *checker_owner;
-  // The swept files are named after the pairs, so only now can they be checked.
-  std::vector<std::string> swept_files;
-  if (!options.export_swept.empty()) {
-    swept_files = sweptFiles(checker, options.export_swept);
-    for (const std::string& file : swept_files) outputs.push_back({"--export-swept", file});
-    cli::checkOutputsApart(inputs, outputs);
-    cli::createFolder(options.export_swept);  // now, not after the run
-  }
   const Kinematics& kinematics = checker.kinematics();
   const auto joints = static_cast<std::size_t>(kinematics.jointCount());
 
@@ -313,6 +305,15 @@ int run(const Options& options) {
     trajectory.position = {cli::parseNumberList(options.q, joints, "--q")};
     trajectory.velocity = {options.qd.empty() ? std::vector<double>(joints, 0.0)
                                               : cli::parseNumberList(options.qd, joints, "--qd")};
+  }
+  // The swept files are named after the pairs, so only now can they be checked;
+  // the folder is made once every input has been read, before the run.
+  std::vector<std::string> swept_files;
+  if (!options.export_swept.empty()) {
+    swept_files = sweptFiles(checker, options.export_swept);
+    for (const std::string& file : swept_files) outputs.push_back({"--export-swept", file});
+    cli::checkOutputsApart(inputs, outputs);
+    cli::createFolder(options.export_swept);
   }
   const CheckMode mode = options.mode == "plain" ? CheckMode::kPlain : CheckMode::kRealtime;
   const bool show_progress =
