@@ -251,13 +251,14 @@ int run(const Settings& settings) {
   Plan plan = urdf ? robotPlan(settings, config) : meshPlan(settings, config);
   // The mesh files are named after the bodies, so only now can they be checked against the
   // inputs (`ssch-fit meshes/*.obj --mesh-out meshes` would write over the meshes).
+  std::vector<std::string> mesh_files;  // one per body, empty without --mesh-out
   std::vector<ssch::cli::NamedPath> outputs = {{"-o", settings.output}};
   if (!settings.mesh_out.empty()) {
     MeshFileNames file_names;
     for (const fit::BodyInput& body : plan.bodies) {
-      const std::filesystem::path mesh =
-          std::filesystem::path(settings.mesh_out) / file_names(body.name, ".obj");
-      outputs.push_back({"--mesh-out", mesh.string()});
+      mesh_files.push_back(
+          (std::filesystem::path(settings.mesh_out) / file_names(body.name, ".obj")).string());
+      outputs.push_back({"--mesh-out", mesh_files.back()});
     }
   }
   inputs.insert(inputs.end(), plan.inputs.begin(), plan.inputs.end());
@@ -323,11 +324,8 @@ int run(const Settings& settings) {
   if (!settings.timings) {
     for (Body& body : model.bodies) body.fit.erase("seconds");
   }
-  if (!settings.mesh_out.empty()) {
-    for (std::size_t i = 0; i < count; ++i) {
-      exportMeshes({{bodies[i].name, supportMesh(bodies[i].body.shape.view())}},
-                   outputs[i + 1].path);
-    }
+  for (std::size_t i = 0; i < mesh_files.size(); ++i) {
+    exportMeshes({{bodies[i].name, supportMesh(bodies[i].body.shape.view())}}, mesh_files[i]);
   }
   writeModel(model, settings.output);
   if (!settings.quiet) {

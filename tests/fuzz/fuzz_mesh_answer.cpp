@@ -27,6 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const ssch::fit::MeshPart& part : mesh.parts) {
     vertex_bytes += part.vertices.size() * sizeof(ssch::Vec3);
   }
-  SSCH_FUZZ_CHECK(mesh.parts.size() * 32 <= size && vertex_bytes <= size);
+  // A part takes at least its two name lengths, its triangle count and its vertex count.
+  SSCH_FUZZ_CHECK(mesh.parts.size() * 4 * sizeof(std::uint64_t) <= size && vertex_bytes <= size);
   return 0;
 }
