@@ -161,9 +161,10 @@ TEST_F(FitUrdf, FixedJointsMergeIntoTheParentFrame) {
   EXPECT_EQ(input.bodies[1].name, "mount");
   EXPECT_EQ(input.bodies[1].frame, "base");
   EXPECT_EQ(input.bodies[2].source, "cylinder r 0.03 l 0.3 + sphere r 0.04");
-  ASSERT_EQ(input.warnings.size(), 2u);
-  EXPECT_NE(input.warnings[0].find("link 'tool': no collision geometry"), std::string::npos);
-  EXPECT_NE(input.warnings[1].find("link 'finger'"), std::string::npos);
+  ASSERT_EQ(input.warnings.size(), 1u);
+  EXPECT_EQ(input.warnings[0], (dir_ / "toy.urdf").string() +
+                                   ": 2 links have no collision geometry, skipped (--use-visual"
+                                   " uses visual geometry): 'tool', 'finger'");
 
   // The mesh: scaled in its file frame, then the collision origin, then the fixed joint.
   const Pose mesh_in_base =
@@ -214,7 +215,27 @@ TEST_F(FitUrdf, SplitAndUseVisual) {
   EXPECT_EQ(names, (std::vector<std::string>{"base", "mount", "upper", "tip", "finger"}));
   EXPECT_EQ(input.bodies[4].record.at("geometry"), "visual");
   EXPECT_EQ(input.bodies[4].frame, "finger");
-  EXPECT_EQ(input.warnings.size(), 1u);  // tool has nothing at all
+  ASSERT_EQ(input.warnings.size(), 1u);  // tool has nothing at all
+  EXPECT_EQ(input.warnings[0], (dir_ / "toy.urdf").string() +
+                                   ": link 'tool': neither collision nor visual geometry,"
+                                   " skipped");
+}
+
+TEST_F(FitUrdf, LinksWithoutGeometryAreOneWarningNamingTheFirstFew) {
+  std::string urdf = R"(<robot name="r"><link name="body"><collision><geometry>)"
+                     R"(<sphere radius="0.1"/></geometry></collision></link>)";
+  for (int k = 1; k <= 1200; ++k) {
+    const std::string link = "frame" + std::to_string(k);
+    urdf += "<link name=\"" + link + "\"/><joint name=\"j" + std::to_string(k) +
+            "\" type=\"fixed\"><parent link=\"body\"/><child link=\"" + link + "\"/></joint>";
+  }
+  const RobotInput input = robotInput(loadUrdf(write("frames.urdf", urdf + "</robot>")), {});
+  ASSERT_EQ(input.bodies.size(), 1u);
+  ASSERT_EQ(input.warnings.size(), 1u);
+  EXPECT_EQ(input.warnings[0], (dir_ / "frames.urdf").string() +
+                                   ": 1200 links have no collision geometry, skipped (--use-visual"
+                                   " uses visual geometry): 'frame1', 'frame2', 'frame3', 'frame4',"
+                                   " 'frame5', 'frame6', 'frame7', 'frame8' and 1192 more");
 }
 
 TEST_F(FitUrdf, JointSettingsAndDefaultSweeps) {

@@ -1,10 +1,12 @@
 #include "ssch/fit/urdf_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
 #include "ssch/fit/ignore_pairs.hpp"
+#include "ssch/utf8.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -128,6 +130,24 @@ class ElementVertices {
   std::map<std::string, LoadedMesh> cache_;
 };
 
+/// One line for every link without geometry: a robot has many frames-only links (mounts, camera
+/// frames, tool points), and a line each buried the other warnings. The first few are named.
+std::string skippedLinksWarning(const std::string& source, const std::vector<std::string>& links,
+                                bool use_visual) {
+  constexpr std::size_t kNamed = 8;
+  std::string names;
+  for (std::size_t k = 0; k < std::min(links.size(), kNamed); ++k) {
+    names += (k > 0 ? ", '" : "'") + excerpt(links[k]) + "'";
+  }
+  if (links.size() > kNamed) names += " and " + std::to_string(links.size() - kNamed) + " more";
+  const std::string what =
+      use_visual ? "neither collision nor visual geometry" : "no collision geometry";
+  const std::string hint = use_visual ? "" : " (--use-visual uses visual geometry)";
+  if (links.size() == 1) return source + ": link " + names + ": " + what + ", skipped" + hint;
+  return source + ": " + std::to_string(links.size()) + " links have " + what + ", skipped" + hint +
+         ": " + names;
+}
+
 }  // namespace
 
 Origin toOrigin(const Pose& pose) {
@@ -151,15 +171,13 @@ RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
   out.model.name = robot.name.empty() ? std::string("robot") : robot.name;
   const std::map<std::string, LinkPlace> place = buildFrames(robot, options, out.model);
   ElementVertices vertices(options, out.warnings);
+  std::vector<std::string> skipped;  // links without geometry, reported in one line
   for (const UrdfLink& link : robot.links) {
     const std::string where = robot.source + ": link '" + link.name + "'";
     const bool visual = link.collision.empty() && options.use_visual && !link.visual.empty();
     const std::vector<UrdfGeometry>& elements = visual ? link.visual : link.collision;
     if (elements.empty()) {
-      out.warnings.push_back(where + ": no collision geometry" +
-                             std::string(options.use_visual ? " nor visual geometry" : "") +
-                             ", skipped" +
-                             (options.use_visual ? "" : " (--use-visual uses visual geometry)"));
+      skipped.push_back(link.name);
       continue;
     }
     const LinkPlace& at = place.at(link.name);
@@ -188,6 +206,9 @@ RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
       }
     }
     for (BodyInput& body : bodies) out.bodies.push_back(std::move(body));
+  }
+  if (!skipped.empty()) {
+    out.warnings.push_back(skippedLinksWarning(robot.source, skipped, options.use_visual));
   }
   // Unique names in body order (an element name may repeat a link name).
   std::set<std::string> used;
