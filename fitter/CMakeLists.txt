@@ -9,6 +9,7 @@ find_package(Threads REQUIRED)
 # urdfdom (found at the top level): its model target brings console_bridge and TinyXML, which
 # urdf_loader.cpp uses too (urdfdom's log, the file order of links and joints).
 find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)  # Debian's 0.7 names its target yaml-cpp, without a namespace
 # Every make_lp() of Debian's build tries to dlopen an optional external BLAS; the wrap refuses
 # that one name at once (src/lpsolve_builtin_blas.cpp says why). The wrapper's archive comes after
 # lp_solve's on the link line, so the linker finds __wrap_dlopen once lp_lib.o asks for it.
@@ -40,6 +41,7 @@ add_library(ssch_fit
   src/primitive_mesh.cpp
   src/urdf_loader.cpp
   src/fit_config.cpp
+  src/yaml_text.cpp
   src/ignore_pairs.cpp
   src/urdf_model.cpp
 )
@@ -47,7 +49,7 @@ add_library(ssch::fit ALIAS ssch_fit)
 target_include_directories(ssch_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ssch_fit
   PUBLIC ssch::core Threads::Threads
-  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve urdfdom::urdfdom_model NLopt::nlopt ssch_warnings)
+  PRIVATE assimp::assimp CGAL::CGAL ssch_lpsolve urdfdom::urdfdom_model NLopt::nlopt yaml-cpp ssch_warnings)
 
 add_executable(ssch-fit cli/ssch_fit.cpp)
 target_include_directories(ssch-fit PRIVATE ${PROJECT_SOURCE_DIR}/core/cli)

@@ -20,6 +20,7 @@
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/kinematics.hpp"
+#include "support/input_error.hpp"
 #include "support/scratch_dir.hpp"
 #include "support/source_dir.hpp"
 
@@ -95,17 +96,6 @@ class FitUrdf : public ::testing::Test {
   }
 
   UrdfRobot toy() { return loadUrdf(write("toy.urdf", kToy), {{"toypkg", dir_ / "pkg"}}); }
-
-  /// The message of the InputError that `action` throws ("" if none).
-  template <class F>
-  static std::string errorOf(F&& action) {
-    try {
-      action();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
 
   test::ScratchDir dir_{"fit_urdf_test"};
 };
@@ -410,19 +400,19 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
   };
   for (const Case& c : cases) {
     const fs::path file = write(c.name + ".urdf", c.text);
-    const std::string message = errorOf([&] { robotInput(loadUrdf(file), {}); });
+    const std::string message = test::inputErrorOf([&] { robotInput(loadUrdf(file), {}); });
     EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << c.name << ": " << message;
     EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << c.name << ": " << message;
   }
   // Well-formed UTF-8 of two, three and four bytes is a name like any other.
-  EXPECT_EQ(errorOf([&] {
+  EXPECT_EQ(test::inputErrorOf([&] {
               loadUrdf(write("utf8.urdf",
                              robot("<link name=\"\xC3\xA9\xE2\x82\xAC\xF0\x9F\xA4\x96\"/>")));
             }),
             "");
   // Mesh paths: a missing file and an unknown package name the link and the path.
-  const std::string missing = errorOf([&] {
+  const std::string missing = test::inputErrorOf([&] {
     robotInput(loadUrdf(write("missing.urdf",
                               robot(R"(<link name="a"><collision><geometry>)"
                                     R"(<mesh filename="meshes/none.stl"/></geometry></collision>)"
@@ -432,7 +422,7 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
   EXPECT_EQ(missing.rfind((dir_ / "missing.urdf").string() + ": link 'a'", 0), 0u) << missing;
   EXPECT_NE(missing.find("meshes/none.stl"), std::string::npos) << missing;
   EXPECT_NE(missing.find("no such file"), std::string::npos) << missing;
-  const std::string package = errorOf([&] {
+  const std::string package = test::inputErrorOf([&] {
     robotInput(
         loadUrdf(write("package.urdf", robot(R"(<link name="a"><collision><geometry>)"
                                              R"(<mesh filename="package://nopkg_ssch/x.stl"/>)"
@@ -443,7 +433,7 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
   EXPECT_NE(package.find("package://nopkg_ssch/x.stl"), std::string::npos) << package;
   EXPECT_NE(package.find("--package-path nopkg_ssch=DIR"), std::string::npos) << package;
   // An unused visual element with a bad path is no error.
-  EXPECT_EQ(errorOf([&] {
+  EXPECT_EQ(test::inputErrorOf([&] {
               robotInput(loadUrdf(write("visual.urdf",
                                         robot(R"(<link name="a"><visual><geometry>)"
                                               R"(<mesh filename="package://nopkg_ssch/x.stl"/>)"
@@ -458,7 +448,7 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
       write("novel.urdf", robot(ab + joint(R"(type="continuous")", R"(<axis xyz="0 0 1"/>)")));
   RobotInput input = robotInput(loadUrdf(novel), {});
   const std::string velocity =
-      errorOf([&] { applyJointSettings(input.model, {}, novel.string()); });
+      test::inputErrorOf([&] { applyJointSettings(input.model, {}, novel.string()); });
   EXPECT_EQ(velocity, novel.string() +
                           ": joint 'j': no velocity limit (give one in --config: "
                           "joints.j.velocity)");
@@ -467,7 +457,7 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
   EXPECT_EQ(input.model.frames[1].joint->velocity, 2.0);
   // A config's sweep operator that does not fit the joint's type is the config's fault.
   EXPECT_EQ(
-      errorOf([&] {
+      test::inputErrorOf([&] {
         applyJointSettings(
             input.model,
             parseFitConfig(R"({"joints": {"j": {"velocity": 2, "sweep": "trans1"}}})", "cfg.json"),
@@ -486,7 +476,7 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
   }
   const fs::path deep = write("deep.urdf", robot(links + chain));
   RobotInput deep_input = robotInput(loadUrdf(deep), {});
-  EXPECT_EQ(errorOf([&] { applyJointSettings(deep_input.model, {}, deep.string()); }),
+  EXPECT_EQ(test::inputErrorOf([&] { applyJointSettings(deep_input.model, {}, deep.string()); }),
             deep.string() + ": /frames/1001: frame 'l1001' is deeper than 1000 levels in the " +
                 "frame tree");
 }
@@ -561,6 +551,68 @@ TEST(FitConfigTest, ParsesAndRefusesWithOneLineErrors) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "c.json: /bodies/hand: no body 'hand' in the model");
+  }
+}
+
+/// A config's settings as one comparable value.
+std::string describe(const FitConfig& config) {
+  std::string out;
+  for (const auto& [body, points] : config.points) out += body + " points " + points + "; ";
+  auto number = [](const std::optional<double>& x) { return x ? std::to_string(*x) : "-"; };
+  for (const auto& [joint, s] : config.joints) {
+    out += joint + " " + (s.sweep ? toString(*s.sweep) : "-") + " " + number(s.acceleration) + " " +
+           number(s.deceleration) + " " + number(s.uncertainty) + " " + number(s.velocity) + "; ";
+  }
+  return out;
+}
+
+TEST(FitConfigTest, YamlConfigsReadAsTheirJsonAndErrorsNameTheSamePlace) {
+  test::ScratchDir dir("fit_config_yaml_test");
+  const std::string json =
+      R"({"bodies": {"lHand": {"points": 8}, "head": {"points": "auto:0.03"}},)"
+      R"( "joints": {"lArm1": {"sweep": "circ2", "acceleration": 20},)"
+      R"( "lArm2": {"sweep": "circ2", "acceleration": 20},)"
+      R"( "lArm3": {"sweep": "circ1", "acceleration": 20, "uncertainty": 0.0},)"
+      R"( "torso0": {"sweep": "circS:3", "deceleration": 7.5, "velocity": 1.5}}})";
+  const std::string yaml = R"(# the same settings, with an anchor and a merge key
+bodies:
+  lHand: {points: 8}
+  head:
+    points: auto:0.03
+joints:
+  lArm1: &arm
+    sweep: circ2
+    acceleration: 20
+  lArm2: *arm
+  lArm3: {<<: *arm, sweep: circ1, uncertainty: 0}
+  torso0: {sweep: "circS:3", deceleration: 7.5, velocity: 1.5}
+)";
+  const std::string expected = describe(parseFitConfig(json, "c.json"));
+  EXPECT_EQ(describe(parseFitConfig(yaml, "c.yaml", ConfigSyntax::kYaml)), expected);
+  EXPECT_EQ(describe(readFitConfig(dir.write("c.YML", yaml))), expected);
+  EXPECT_EQ(describe(readFitConfig(dir.write("c.cfg", json))), expected);
+  EXPECT_EQ(configSyntaxOf("a/b.yaml"), ConfigSyntax::kYaml);
+  EXPECT_EQ(configSyntaxOf("b.Yml"), ConfigSyntax::kYaml);
+  EXPECT_EQ(configSyntaxOf("b.json"), ConfigSyntax::kJson);
+  EXPECT_EQ(configSyntaxOf("yaml"), ConfigSyntax::kJson);
+
+  // The schema's errors name the same JSON pointer in both syntaxes.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"({"joints": {"j": {"swep": "circ1"}}})", "joints:\n  j: {swep: circ1}"},
+      {R"({"bodies": {"a": {"points": "4"}}})", "bodies: {a: {points: '4'}}"},
+      {R"({"bodies": {"a": {"points": 2.5}}})", "bodies: {a: {points: 2.5}}"},
+      {R"({"joints": {"j": {"acceleration": -1}}})", "joints: {j: {acceleration: -1}}"},
+      {R"({"joints": {"j": {"velocity": null}}})", "joints: {j: {velocity: ~}}"},
+      {R"({"joints": {"j": {"sweep": 1}}})", "joints: {j: {sweep: 1}}"},
+      {R"([1])", "- 1"},
+      {R"(null)", "# nothing"},
+  };
+  for (const auto& [json_text, yaml_text] : bad) {
+    const std::string json_error = test::inputErrorOf([&] { parseFitConfig(json_text, "c"); });
+    const std::string yaml_error =
+        test::inputErrorOf([&] { parseFitConfig(yaml_text, "c", ConfigSyntax::kYaml); });
+    EXPECT_FALSE(json_error.empty()) << json_text;
+    EXPECT_EQ(yaml_error, json_error) << yaml_text;
   }
 }
 

@@ -411,8 +411,8 @@ int main(int argc, char** argv) {
   app.add_option("--package-path", s.package_paths,
                  "NAME=DIR: where package://NAME/ is (repeatable; overrides ROS_PACKAGE_PATH)");
   app.add_option("--config", s.config,
-                 "JSON file: per-body points, per-joint sweep, acceleration, deceleration, "
-                 "uncertainty, velocity");
+                 "JSON file, or YAML (.yaml, .yml): per-body points, per-joint sweep, "
+                 "acceleration, deceleration, uncertainty, velocity");
   app.add_option("--acceleration", s.acceleration,
                  "a_max written into every joint (default: none, ssch-check's apply)")
       ->check(CLI::PositiveNumber);

@@ -1,10 +1,12 @@
 #include "ssch/fit/fit_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "ssch/fit/fitter.hpp"
+#include "ssch/fit/yaml_text.hpp"
 #include "ssch/input_file.hpp"
 #include "ssch/json_text.hpp"
 
@@ -59,8 +61,16 @@ double finiteNumber(const Json& value, const std::string& source, const std::str
 
 }  // namespace
 
-FitConfig parseFitConfig(const std::string& text, const std::string& source) {
-  const Json root = parseJsonText(text, source);
+ConfigSyntax configSyntaxOf(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".yaml" || extension == ".yml" ? ConfigSyntax::kYaml : ConfigSyntax::kJson;
+}
+
+FitConfig parseFitConfig(const std::string& text, const std::string& source, ConfigSyntax syntax) {
+  const Json root =
+      syntax == ConfigSyntax::kYaml ? parseYamlText(text, source) : parseJsonText(text, source);
   FitConfig config;
   config.source = source;
   object(root, source, "", {"bodies", "joints"});
@@ -125,7 +135,7 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source) {
 
 FitConfig readFitConfig(const std::filesystem::path& file) {
   constexpr std::uint64_t kMaxConfigBytes = std::uint64_t{256} << 20;
-  return parseFitConfig(readInputFile(file, kMaxConfigBytes), file.string());
+  return parseFitConfig(readInputFile(file, kMaxConfigBytes), file.string(), configSyntaxOf(file));
 }
 
 void checkNames(const FitConfig& config, const std::vector<std::string>& bodies,

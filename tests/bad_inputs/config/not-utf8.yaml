@@ -1,0 +1,2 @@
+joints:
+  joint1: {sweep: circ1}  # café

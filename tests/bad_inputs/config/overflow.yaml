@@ -1,0 +1,2 @@
+joints:
+  joint1: {velocity: 1e400}

@@ -1,0 +1,2 @@
+bodies:
+  link1: {points: "4"}

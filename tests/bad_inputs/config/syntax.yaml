@@ -1,0 +1,2 @@
+joints:
+  joint1: [circ1, circ2

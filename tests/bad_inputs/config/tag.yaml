@@ -1,0 +1,2 @@
+joints:
+  joint1: {sweep: !operator circ1}

@@ -1,0 +1,2 @@
+joints:
+  joint1: {swep: circ1}

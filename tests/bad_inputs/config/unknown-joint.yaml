@@ -1,0 +1,2 @@
+joints:
+  jointX: {sweep: circ1}
