@@ -13,7 +13,7 @@
 
 #include "ssch/ssch.hpp"
 #include "support/input_error.hpp"
-#include "test_random.hpp"
+#include "support/random_json.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -24,50 +24,10 @@ Json yaml(const std::string& text) {
   return parseYamlText(text, "c.yaml");
 }
 
-/// A random JSON value: objects and arrays up to `depth` levels, strings with escapes and
-/// non-ASCII characters, integers of every size and doubles of every magnitude.
-Json randomJson(test::Random& random, int depth) {
-  const int kind = random.integer(0, depth > 0 ? 7 : 5);
-  switch (kind) {
-    case 0:
-      return nullptr;
-    case 1:
-      return random.integer(0, 1) == 1;
-    case 2:
-      return static_cast<std::int64_t>(random.uniform(-1e18, 1e18));
-    case 3:
-      return std::ldexp(random.uniform(-1, 1), random.integer(-1000, 1000));
-    case 4:
-      return random.integer(-1000, 1000);
-    case 5: {
-      const char* pieces[] = {"a", "Z",  " ", "\"", "\\", "\n", "\t", "\x01", "é",   "日本", ":",
-                              "#", "- ", "&", "*",  "!",  "{",  "]",  "null", "1e3", "true", "'"};
-      std::string s;
-      for (int k = random.integer(0, 6); k > 0; --k) s += pieces[random.integer(0, 21)];
-      return s;
-    }
-    case 6: {
-      Json array = Json::array();
-      for (int k = random.integer(0, 4); k > 0; --k) array.push_back(randomJson(random, depth - 1));
-      return array;
-    }
-    default: {
-      Json object = Json::object();
-      for (int k = random.integer(0, 4); k > 0; --k) {
-        std::string key = "k";
-        key += std::to_string(random.integer(0, 9));
-        key += k % 2 ? "é" : " x";
-        object[key] = randomJson(random, depth - 1);
-      }
-      return object;
-    }
-  }
-}
-
 TEST(YamlText, JsonTextReadsAsTheValueNlohmannReads) {
   test::Random random(20261217);
   for (int trial = 0; trial < 500; ++trial) {
-    const Json value = randomJson(random, 4);
+    const Json value = test::randomJson(random, 4);
     for (const int indent : {-1, 2}) {
       const std::string text = value.dump(indent);
       const Json expected = Json::parse(text);

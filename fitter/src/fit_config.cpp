@@ -15,21 +15,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-/// JSON pointer escaping of one key (RFC 6901).
-std::string escape(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 [[noreturn]] void fail(const std::string& source, const std::string& path,
                        const std::string& what) {
   throw InputError(source + ": " + (path.empty() ? std::string("/") : path) + ": " + what);
@@ -43,7 +28,7 @@ const Json& object(const Json& value, const std::string& source, const std::stri
     // (an init-capture: clang 14, the fuzz build's compiler, cannot capture a structured binding)
     if (std::find_if(allowed.begin(), allowed.end(),
                      [&key = key](const char* a) { return key == a; }) == allowed.end()) {
-      fail(source, path + "/" + escape(key), "unknown field");
+      fail(source, path + "/" + jsonPointerToken(key), "unknown field");
     }
   }
   return value;
@@ -77,7 +62,7 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source, Con
   if (const auto bodies = root.find("bodies"); bodies != root.end()) {
     object(*bodies, source, "/bodies", {});
     for (const auto& [name, entry] : bodies->items()) {
-      const std::string path = "/bodies/" + escape(name);
+      const std::string path = "/bodies/" + jsonPointerToken(name);
       object(entry, source, path, {"points"});
       if (const auto points = entry.find("points"); points != entry.end()) {
         const std::string expected = "expected an integer in 1.." + std::to_string(kMaxPoints) +
@@ -104,7 +89,7 @@ FitConfig parseFitConfig(const std::string& text, const std::string& source, Con
   if (const auto joints = root.find("joints"); joints != root.end()) {
     object(*joints, source, "/joints", {});
     for (const auto& [name, entry] : joints->items()) {
-      const std::string path = "/joints/" + escape(name);
+      const std::string path = "/joints/" + jsonPointerToken(name);
       object(entry, source, path,
              {"sweep", "acceleration", "deceleration", "uncertainty", "velocity"});
       JointSettings settings;
@@ -145,12 +130,14 @@ void checkNames(const FitConfig& config, const std::vector<std::string>& bodies,
   };
   for (const auto& [name, points] : config.points) {
     if (!known(bodies, name)) {
-      fail(config.source, "/bodies/" + escape(name), "no body '" + name + "' in the model");
+      fail(config.source, "/bodies/" + jsonPointerToken(name),
+           "no body '" + name + "' in the model");
     }
   }
   for (const auto& [name, settings] : config.joints) {
     if (!known(joints, name)) {
-      fail(config.source, "/joints/" + escape(name), "no joint '" + name + "' in the model");
+      fail(config.source, "/joints/" + jsonPointerToken(name),
+           "no joint '" + name + "' in the model");
     }
   }
 }
