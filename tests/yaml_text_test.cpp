@@ -149,6 +149,8 @@ TEST(YamlText, RefusesWithOneLineErrorsNamingThePlace) {
       {"a: b: c", "c.yaml: invalid YAML at line 1, column 5: illegal map value"},
       {std::string("a: 1\nb: \0", 9), "c.yaml: invalid YAML at line 2, column 4: a NUL byte"},
       {"a: 1\nb: \xff\xfe", "c.yaml: invalid YAML at line 2, column 4: a byte that is not UTF-8"},
+      {"a: \"next\\Nline\"", "c.yaml: line 1, column 4: a string that is not UTF-8 once its"},
+      {"{\"\\_\": 1}", "c.yaml: line 1, column 2: a string that is not UTF-8 once its"},
   };
   for (const auto& [text, expected] : bad) {
     const std::string message = test::inputErrorOf([&] { yaml(text); });

@@ -198,6 +198,13 @@ class JsonBuilder final : public YAML::EventHandler {
   void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                 const std::string& value) override {
     if (tag != kPlain && tag != kQuoted && tag != kStrTag) unsupportedTag(mark, tag);
+    // The text is UTF-8, but yaml-cpp 0.7 decodes the escapes \N and \_ (U+0085, U+00A0) to
+    // the single bytes 0x85 and 0xA0, which are not, and JSON cannot hold (the fuzzer found it).
+    if (firstInvalidUtf8(value) != std::string::npos) {
+      fail(mark,
+           "a string that is not UTF-8 once its escapes are read (yaml-cpp writes \\N "
+           "and \\_ as single bytes)");
+    }
     const std::size_t first = count(mark, 1);
     if (awaitingKey()) {
       setKey(mark, value, tag == kPlain && value == "<<");

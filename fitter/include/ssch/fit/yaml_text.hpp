@@ -16,7 +16,8 @@
 //   characters, as YAML says), nesting deeper than the parser's limit (499 levels);
 // - a NUL byte, or bytes that are not UTF-8 (YAML's other encodings are refused with them);
 //   escapes that are no character (yaml-cpp refuses \ud800, and with it the surrogate pairs
-//   that JSON allows, \ud83d\ude00; YAML writes \U0001F600);
+//   that JSON allows, \ud83d\ude00; YAML writes \U0001F600), and the escapes \N and \_,
+//   which yaml-cpp 0.7 decodes to bytes that are not UTF-8;
 // - a duplicate key (YAML requires unique keys; a second `joint: {...}` would silently replace
 //   the first), a key that is not a scalar, an empty or null key, an alias as a key;
 // - a float beyond the double range (JSON's 1e400 is refused too), an octal or hex integer beyond
