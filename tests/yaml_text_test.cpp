@@ -144,6 +144,7 @@ TEST(YamlText, RefusesWithOneLineErrorsNamingThePlace) {
       {"a: !joint {}", "c.yaml: line 1, column 4: the tag '!joint' is not supported"},
       {"a: 1e400", "c.yaml: line 1, column 4: number overflow parsing '1e400'"},
       {"a: -1.5e99999999999999999999", "c.yaml: line 1, column 4: number overflow parsing"},
+      {"a: &x [1, *x]", "c.yaml: line 1, column 11: an alias of an anchor not yet complete"},
       {"a: *nowhere", "c.yaml: invalid YAML at line 1, column 4: the referenced anchor is not"},
       {"a: [1, 2", "c.yaml: invalid YAML at line 1, column 1: end of sequence flow not found"},
       {"a: b: c", "c.yaml: invalid YAML at line 1, column 5: illegal map value"},

@@ -237,7 +237,6 @@ class JsonBuilder final : public YAML::EventHandler {
     YAML::anchor_t anchor = 0;       ///< 0: none
     std::size_t first_value = 0;     ///< values_ before it, to count its own
     std::optional<std::string> key;  ///< a mapping's key waiting for its value
-    YAML::Mark key_mark;             ///< where that key is
     bool key_is_merge = false;       ///< the key is the merge key "<<"
     bool has_merge = false;          ///< the mapping had a merge key already
     std::vector<Json> merged;        ///< the mappings its merge key names, in order
@@ -251,7 +250,7 @@ class JsonBuilder final : public YAML::EventHandler {
     throw InputError(source_ + ": " + position(mark) + ": " + what);
   }
   [[noreturn]] void unsupportedTag(const YAML::Mark& mark, const std::string& tag) const {
-    fail(mark, "the tag '" + excerpt(tag) + "' is not supported (only !!str)");
+    fail(mark, "the tag '" + excerpt(tag) + "' is not supported (only !!str, !!map and !!seq)");
   }
   std::string position(const YAML::Mark& mark) const {
     return mark.is_null() ? "line 1, column 1"
@@ -280,7 +279,6 @@ class JsonBuilder final : public YAML::EventHandler {
     const bool duplicate = merge ? map.has_merge : map.value.contains(key);
     if (duplicate) fail(mark, "duplicate key '" + excerpt(key) + "'");
     map.key = key;
-    map.key_mark = mark;
     map.key_is_merge = merge;
     map.has_merge = map.has_merge || merge;
   }
