@@ -20,6 +20,7 @@
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/kinematics.hpp"
+#include "support/fit_config_text.hpp"
 #include "support/input_error.hpp"
 #include "support/scratch_dir.hpp"
 #include "support/source_dir.hpp"
@@ -554,18 +555,6 @@ TEST(FitConfigTest, ParsesAndRefusesWithOneLineErrors) {
   }
 }
 
-/// A config's settings as one comparable value.
-std::string describe(const FitConfig& config) {
-  std::string out;
-  for (const auto& [body, points] : config.points) out += body + " points " + points + "; ";
-  auto number = [](const std::optional<double>& x) { return x ? std::to_string(*x) : "-"; };
-  for (const auto& [joint, s] : config.joints) {
-    out += joint + " " + (s.sweep ? toString(*s.sweep) : "-") + " " + number(s.acceleration) + " " +
-           number(s.deceleration) + " " + number(s.uncertainty) + " " + number(s.velocity) + "; ";
-  }
-  return out;
-}
-
 TEST(FitConfigTest, YamlConfigsReadAsTheirJsonAndErrorsNameTheSamePlace) {
   test::ScratchDir dir("fit_config_yaml_test");
   const std::string json =
@@ -587,10 +576,10 @@ joints:
   lArm3: {<<: *arm, sweep: circ1, uncertainty: 0}
   torso0: {sweep: "circS:3", deceleration: 7.5, velocity: 1.5}
 )";
-  const std::string expected = describe(parseFitConfig(json, "c.json"));
-  EXPECT_EQ(describe(parseFitConfig(yaml, "c.yaml", ConfigSyntax::kYaml)), expected);
-  EXPECT_EQ(describe(readFitConfig(dir.write("c.YML", yaml))), expected);
-  EXPECT_EQ(describe(readFitConfig(dir.write("c.cfg", json))), expected);
+  const std::string expected = test::settingsText(parseFitConfig(json, "c.json"));
+  EXPECT_EQ(test::settingsText(parseFitConfig(yaml, "c.yaml", ConfigSyntax::kYaml)), expected);
+  EXPECT_EQ(test::settingsText(readFitConfig(dir.write("c.YML", yaml))), expected);
+  EXPECT_EQ(test::settingsText(readFitConfig(dir.write("c.cfg", json))), expected);
   EXPECT_EQ(configSyntaxOf("a/b.yaml"), ConfigSyntax::kYaml);
   EXPECT_EQ(configSyntaxOf("b.Yml"), ConfigSyntax::kYaml);
   EXPECT_EQ(configSyntaxOf("b.json"), ConfigSyntax::kJson);

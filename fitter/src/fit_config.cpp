@@ -1,10 +1,10 @@
 #include "ssch/fit/fit_config.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "ssch/file_extension.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/yaml_text.hpp"
 #include "ssch/input_file.hpp"
@@ -47,9 +47,7 @@ double finiteNumber(const Json& value, const std::string& source, const std::str
 }  // namespace
 
 ConfigSyntax configSyntaxOf(const std::filesystem::path& file) {
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = lowerExtension(file);
   return extension == ".yaml" || extension == ".yml" ? ConfigSyntax::kYaml : ConfigSyntax::kJson;
 }
 

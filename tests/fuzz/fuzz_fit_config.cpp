@@ -8,29 +8,13 @@
 #include <cstdint>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "../support/fit_config_text.hpp"
 #include "fuzz_check.hpp"
 #include "ssch/fit/fit_config.hpp"
 #include "ssch/fit/yaml_text.hpp"
 #include "ssch/ssch.hpp"
-
-namespace {
-
-/// The settings as one comparable string.
-std::string settings(const ssch::fit::FitConfig& config) {
-  std::string out;
-  for (const auto& [body, points] : config.points) out += body + '\n' + points + '\n';
-  for (const auto& [joint, s] : config.joints) {
-    out += joint + '\n' + (s.sweep ? ssch::toString(*s.sweep) : "-");
-    for (const std::optional<double>& x :
-         {s.acceleration, s.deceleration, s.uncertainty, s.velocity}) {
-      out += x ? ' ' + std::to_string(*x) : std::string(" -");
-    }
-    out += '\n';
-  }
-  return out;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using Json = nlohmann::json;
@@ -52,11 +36,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   std::string yaml_settings;
   try {
-    yaml_settings =
-        settings(ssch::fit::parseFitConfig(text, "fuzz.yaml", ssch::fit::ConfigSyntax::kYaml));
+    yaml_settings = ssch::test::settingsText(
+        ssch::fit::parseFitConfig(text, "fuzz.yaml", ssch::fit::ConfigSyntax::kYaml));
   } catch (const ssch::InputError&) {
     return 0;
   }
-  SSCH_FUZZ_CHECK(settings(ssch::fit::parseFitConfig(dump, "fuzz.json")) == yaml_settings);
+  SSCH_FUZZ_CHECK(ssch::test::settingsText(ssch::fit::parseFitConfig(dump, "fuzz.json")) ==
+                  yaml_settings);
   return 0;
 }
