@@ -137,7 +137,7 @@ TEST(YamlText, RefusesWithOneLineErrorsNamingThePlace) {
       {": 1", "c.yaml: line 1, column 1: an empty or null key; keys are names"},
       {"null: 1", "c.yaml: line 1, column 1: an empty or null key"},
       {"a: 0x1FFFFFFFFFFFFFFFF", "c.yaml: line 1, column 4: an integer beyond 64 bits"},
-      {"a: -" + std::string(400, '9'), "c.yaml: line 1, column 4: number overflow parsing '999"},
+      {"a: -" + std::string(400, '9'), "c.yaml: line 1, column 4: number overflow parsing '-999"},
       {"a: &x 1\n*x : 2", "c.yaml: line 2, column 1: an alias as a key; keys are names"},
       {"a: 1\n---\nb: 2", "c.yaml: line 2, column 1: a second YAML document"},
       {"a: !!int 3", "c.yaml: line 1, column 4: the tag 'tag:yaml.org,2002:int' is not supported"},

@@ -104,10 +104,11 @@ long long decimalExponent(std::string_view s) {
   return *lead + exponent;
 }
 
-/// An integer in `base`, negated for `negative`. Beyond 64 bits a decimal one is the nearest
-/// double, as nlohmann reads a long JSON integer (and beyond the double range, `problem` is
-/// set, as nlohmann refuses it); an octal or hex one sets `problem`.
-Json integer(std::string_view digits, int base, bool negative, std::string& problem) {
+/// The integer `text` of `digits` in `base`, negated for `negative`. Beyond 64 bits a decimal one
+/// is the nearest double, as nlohmann reads a long JSON integer (and beyond the double range,
+/// `problem` is set, quoting `text` as nlohmann does); an octal or hex one sets `problem`.
+Json integer(std::string_view text, std::string_view digits, int base, bool negative,
+             std::string& problem) {
   std::uint64_t magnitude = 0;
   const auto [end, error] =
       std::from_chars(digits.data(), digits.data() + digits.size(), magnitude, base);
@@ -117,7 +118,7 @@ Json integer(std::string_view digits, int base, bool negative, std::string& prob
       problem = "an integer beyond 64 bits";
     } else if (std::from_chars(digits.data(), digits.data() + digits.size(), value).ec ==
                std::errc::result_out_of_range) {
-      problem = "number overflow parsing '" + excerpt(digits) + "'";
+      problem = "number overflow parsing '" + excerpt(text) + "'";
     }
     return negative ? -value : value;
   }
@@ -136,12 +137,12 @@ Json plainScalar(const std::string& text, std::string& problem) {
   std::string_view s = text;
   const bool negative = !s.empty() && s[0] == '-';
   const std::string_view unsigned_part = s.substr(!s.empty() && (s[0] == '-' || s[0] == '+'));
-  if (isDigits(unsigned_part, isDecimal)) return integer(unsigned_part, 10, negative, problem);
+  if (isDigits(unsigned_part, isDecimal)) return integer(s, unsigned_part, 10, negative, problem);
   if (s.size() > 2 && s[0] == '0' && s[1] == 'o' && isDigits(s.substr(2), isOctal)) {
-    return integer(s.substr(2), 8, false, problem);
+    return integer(s, s.substr(2), 8, false, problem);
   }
   if (s.size() > 2 && s[0] == '0' && s[1] == 'x' && isDigits(s.substr(2), isHex)) {
-    return integer(s.substr(2), 16, false, problem);
+    return integer(s, s.substr(2), 16, false, problem);
   }
   const double sign = negative ? -1.0 : 1.0;
   if (unsigned_part == ".inf" || unsigned_part == ".Inf" || unsigned_part == ".INF") {
