@@ -30,6 +30,7 @@ add_library(ssch_fit
   src/fit_objective.cpp
   src/initial_guess.cpp
   src/line_search.cpp
+  src/step_lp.cpp
   src/slp_optimizer.cpp
   src/refinement.cpp
   src/stall_guard.cpp

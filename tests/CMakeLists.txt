@@ -91,6 +91,7 @@ ssch_add_test(fit_regression_test ssch::fit ssch_fit_test_support)
 ssch_add_test(canonical_frame_test ssch::fit ssch_fit_test_support)
 ssch_add_test(fit_baselines_test ssch_fit_baselines)
 ssch_add_test(child_process_test LABEL threads ssch::fit)
+ssch_add_test(step_lp_test ssch::fit)
 ssch_add_test(stall_guard_test LABEL threads ssch::fit NLopt::nlopt)
 # lp_solve keeps its built-in BLAS: a fake libmyBLAS.so on the test's own library path, which the
 # real dlopen finds, must not be loaded by lp_solve. The path is a DT_RPATH, not a DT_RUNPATH:

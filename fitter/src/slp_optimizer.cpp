@@ -1,34 +1,22 @@
 #include "ssch/fit/slp_optimizer.hpp"
 
-#include <lpsolve/lp_lib.h>
-
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "ssch/fit/line_search.hpp"
 #include "ssch/fit/radius.hpp"
+#include "ssch/fit/step_lp.hpp"
 #include "ssch/point_distance.hpp"
 
 namespace ssch::fit {
 namespace {
 
-const double kSqrt3 = std::sqrt(3.0);
 /// A line search minimum at t >= kFullStep took the whole LP step: the box limited it.
 constexpr double kFullStep = 0.9;
-
-/// A linearised constraint of eq. 33: d + sum_k g[k] . dP[index[k]] <= r + dr.
-struct Linearised {
-  double distance = 0.0;
-  std::vector<std::uint32_t> index;
-  std::vector<Vec3> gradient;
-};
 
 /// Step 2 with the paper's numerical derivatives: central differences of the distances of the
 /// targets `constrained` with step h, one coordinate of P at a time.
@@ -56,99 +44,6 @@ void numericConstraintGradients(std::span<const Vec3> points, std::span<const Ve
       moved[i][k] = points[i][k];
     }
   }
-}
-
-/// lp_solve's abort callback, counted: the LP gives up after kMaxLpPolls polls. lp_solve's dual
-/// simplex can cycle on the degenerate LPs of nearly parallel secant rows: with numeric
-/// derivatives, icub l_hand at n = 4 sat in one solve() for over 20 minutes. A count, not a
-/// timeout, so the outcome does not depend on the machine's speed or load (the fit stays
-/// bit-identical); an aborted LP counts as an LP failure (no step; the box shrinks).
-constexpr long kMaxLpPolls = 20000;
-
-int __WINAPI abortAfterPolls(lprec*, void* handle) {
-  long& polls = *static_cast<long*>(handle);
-  return ++polls > kMaxLpPolls ? TRUE : FALSE;
-}
-
-/// lp_solve keeps its BLAS state in globals: make_lp() writes the library handle (load_BLAS, and
-/// the function pointers the first time) and delete_lp() reads it. The fitting threads make and
-/// delete LPs at the same time, so this mutex serialises those two calls; solving stays parallel,
-/// and only reads the function pointers, which the first make_lp() set under this mutex.
-std::mutex lp_solve_globals;
-
-struct LpDeleter {
-  void operator()(lprec* lp) const {
-    const std::lock_guard<std::mutex> lock(lp_solve_globals);
-    delete_lp(lp);
-  }
-};
-
-std::unique_ptr<lprec, LpDeleter> makeLp(int columns) {
-  const std::lock_guard<std::mutex> lock(lp_solve_globals);
-  return std::unique_ptr<lprec, LpDeleter>(make_lp(0, columns));
-}
-
-/// Step 3: the LP in units of the step s (y = dx / s), which keeps lp_solve's absolute tolerances
-/// meaningful at any scale. Returns y (3n point coordinates, then r), or nothing on failure.
-std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
-                                               const std::vector<Linearised>& constraints, double r,
-                                               double s) {
-  const int n = static_cast<int>(cost.points.size());
-  const int columns = 3 * n + 1;  // lp_solve columns are 1-based; column 3n+1 is dr
-  const std::unique_ptr<lprec, LpDeleter> lp = makeLp(columns);
-  if (!lp) return std::nullopt;
-  set_verbose(lp.get(), NEUTRAL);
-  set_minim(lp.get());
-
-  // Cost, normalised (the minimiser does not depend on a positive factor).
-  std::vector<double> c(columns + 1, 0.0);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) c[1 + 3 * i + k] = cost.points[i][k];
-  }
-  c[columns] = cost.radius;
-  double largest = 0.0;
-  for (double v : c) largest = std::max(largest, std::abs(v));
-  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
-  for (double& v : c) v /= largest;
-  set_obj_fn(lp.get(), c.data());
-
-  // Constraints: sum g . y - y_r <= (r - d) / s.
-  set_add_rowmode(lp.get(), TRUE);
-  std::vector<double> row;
-  std::vector<int> column;
-  for (const Linearised& a : constraints) {
-    row.clear();
-    column.clear();
-    for (std::size_t k = 0; k < a.index.size(); ++k) {
-      for (int axis = 0; axis < 3; ++axis) {
-        row.push_back(a.gradient[k][axis]);
-        column.push_back(1 + 3 * static_cast<int>(a.index[k]) + axis);
-      }
-    }
-    row.push_back(-1.0);
-    column.push_back(columns);
-    if (!add_constraintex(lp.get(), static_cast<int>(row.size()), row.data(), column.data(), LE,
-                          (r - a.distance) / s)) {
-      return std::nullopt;
-    }
-  }
-  set_add_rowmode(lp.get(), FALSE);
-
-  // The step box, and the bounds on dr (see the header).
-  for (int col = 1; col < columns; ++col) set_bounds(lp.get(), col, -1.0, 1.0);
-  const double dr_reach = 1.01 * kSqrt3;
-  set_bounds(lp.get(), columns, std::max(-r / s, -dr_reach), dr_reach);
-
-  long polls = 0;
-  put_abortfunc(lp.get(), abortAfterPolls, &polls);
-  const int status = solve(lp.get());
-  if (status != OPTIMAL && status != SUBOPTIMAL) return std::nullopt;
-  std::vector<double> y(columns);
-  if (!get_variables(lp.get(), y.data())) return std::nullopt;
-  for (double v : y) {
-    if (!std::isfinite(v)) return std::nullopt;
-  }
-  return y;
 }
 
 }  // namespace
@@ -199,7 +94,7 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
                                         : objective.volumeGradient(result.points, r);
     constraints.clear();
     constrained.clear();
-    const double reach = 2.0 * 1.01 * kSqrt3 * step;
+    const double reach = 2.0 * kRadiusReach * step;
     for (std::size_t j = 0; j < targets.size(); ++j) {
       if (!(distance[j] > 0.0) || r - distance[j] > reach) continue;
       Linearised a;

@@ -37,3 +37,8 @@ target_link_libraries(fit_second_opinion PRIVATE ssch::fit ssch::core ssch_fit_t
                                                  NLopt::nlopt CLI11::CLI11 ssch_warnings)
 target_compile_definitions(fit_second_opinion PRIVATE SSCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME fit_second_opinion_sanity COMMAND fit_second_opinion --sanity-only --starts 8)
+
+# The SLP's step LP: constraint generation against the whole LP (step_lp.hpp).
+add_executable(step_lp_bench step_lp_bench.cpp bench_main.cpp)
+target_include_directories(step_lp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(step_lp_bench PRIVATE ssch::fit benchmark::benchmark ssch_warnings)

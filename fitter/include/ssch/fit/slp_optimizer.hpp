@@ -10,7 +10,8 @@
 //  the derivatives at the point. Derivatives::kNumeric is the paper's "numerical derivatives with
 //  a given step size": central differences of the cost and of every distance with the step-box
 //  size s as the step, i.e. secants over the region the LP may move in.
-//  3. lp_solve: minimise c . (dP, dr) subject to all of them and the step box |dP|_inf <= s.
+//  3. lp_solve: minimise c . (dP, dr) subject to all of them and the step box |dP|_inf <= s,
+//     by constraint generation when many rows remain (step_lp.hpp).
 //  4. Brent line search along the LP's dP on t in (0, kLineSearchReach), with r following eq. 34
 //     at every trial point: phi(t) = vol V(r(P + t dP); P + t dP).
 //  5. The next step size is the change achieved, |t* dP|_inf (the paper's rule), doubled when the
