@@ -112,6 +112,35 @@ TEST(FitRadius, Eq34IsTheLargestHullDistance) {
   EXPECT_NEAR(near(moved), enclosingRadius(moved, targets), 1e-12);
 }
 
+// RadiusNear skips targets by two upper bounds; the target of the largest distance must never be
+// skipped, so the value is bit for bit the largest distance. On a smooth body most targets lie
+// near the maximum, where the per-target bound does the skipping; far from the origin, rounding
+// of the coordinates matters more than that of the distances.
+TEST(FitRadius, NearAReferenceItIsTheLargestDistanceBitForBit) {
+  Random random(11);
+  for (const double offset : {0.0, 1000.0}) {
+    std::vector<Vec3> targets;
+    for (int j = 0; j < 3000; ++j) {
+      targets.push_back(random.onSphere().cwiseProduct(Vec3(0.1, 0.05, 0.2)) +
+                        Vec3::Constant(offset));
+    }
+    for (int n : {1, 2, 4, 8}) {
+      std::vector<Vec3> reference;
+      for (int i = 0; i < n; ++i) {
+        reference.push_back(0.8 * random.onSphere().cwiseProduct(Vec3(0.1, 0.05, 0.2)) +
+                            Vec3::Constant(offset));
+      }
+      const RadiusNear near(reference, targets);
+      for (const double step : {0.0, 1e-9, 1e-5, 1e-3, 0.05}) {
+        std::vector<Vec3> moved = reference;
+        for (Vec3& p : moved) p += step * random.inBox(1.0);
+        EXPECT_EQ(near(moved), enclosingRadius(moved, targets))
+            << "offset " << offset << ", n " << n << ", step " << step;
+      }
+    }
+  }
+}
+
 TEST(FitLineSearch, BrentFindsTheMinimumOfSmoothAndKinkedFunctions) {
   const BrentResult smooth =
       brentMinimize([](double t) { return (t - 0.7) * (t - 0.7) + 1.0; }, 0.0, 2.0, 1.0);

@@ -39,12 +39,17 @@ double enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3
 
 namespace {
 
-std::vector<double> distancesTo(std::span<const Vec3> points, std::span<const Vec3> targets) {
-  std::vector<double> d;
+std::vector<PointDistance> distancesTo(std::span<const Vec3> points,
+                                       std::span<const Vec3> targets) {
+  std::vector<PointDistance> d;
   d.reserve(targets.size());
-  for (const Vec3& x : targets) d.push_back(hullDistance(points, x));
+  for (const Vec3& x : targets) d.push_back(pointDistance({points, 0.0}, x));
   return d;
 }
+
+/// Bounds are compared with this relative margin: it covers GJK's relative precision (1e-13) on
+/// the distances and the rounding of the bounds.
+constexpr double kMargin = 1e-12;
 
 }  // namespace
 
@@ -52,16 +57,18 @@ RadiusNear::RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> ta
     : RadiusNear(reference, targets, distancesTo(reference, targets)) {}
 
 RadiusNear::RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets,
-                       std::span<const double> distances)
+                       std::span<const PointDistance> at_reference)
     : reference_(reference.begin(), reference.end()), targets_(targets) {
-  assert(distances.size() == targets.size());
+  assert(at_reference.size() == targets.size());
   sorted_.reserve(targets.size());
   for (std::size_t j = 0; j < targets.size(); ++j) {
-    sorted_.push_back({distances[j], static_cast<std::uint32_t>(j)});
+    const PointDistance& pd = at_reference[j];
+    sorted_.push_back(
+        {pd.hull_distance, static_cast<std::uint32_t>(j), pd.count, pd.index, pd.weight});
   }
   // Decreasing distance; ties by index, so the order is deterministic.
-  std::sort(sorted_.begin(), sorted_.end(), [](const auto& l, const auto& r) {
-    return l.first != r.first ? l.first > r.first : l.second < r.second;
+  std::sort(sorted_.begin(), sorted_.end(), [](const Target& l, const Target& r) {
+    return l.distance != r.distance ? l.distance > r.distance : l.index < r.index;
   });
 }
 
@@ -72,10 +79,19 @@ double RadiusNear::operator()(std::span<const Vec3> points) const {
     shift = std::max(shift, (points[i] - reference_[i]).norm());
   }
   double radius = 0.0;
-  for (const auto& [d0, j] : sorted_) {
-    // The margin covers GJK's relative precision (1e-13) on both distances.
-    if (d0 + shift + 1e-12 * (d0 + shift) < radius) break;
-    radius = std::max(radius, hullDistance(points, targets_[j]));
+  for (const Target& t : sorted_) {
+    const double hausdorff = t.distance + shift;
+    if (hausdorff + kMargin * hausdorff < radius) break;
+    const Vec3& x = targets_[t.index];
+    if (t.count > 0) {
+      Vec3 moved = Vec3::Zero();
+      for (int k = 0; k < t.count; ++k) moved += t.weight[k] * points[t.point[k]];
+      // The weights sum to 1 only up to rounding, so moved is off by rounding of the
+      // coordinates' size, not of the distance's: the margin is relative to both.
+      const double upper = (x - moved).norm();
+      if (upper + kMargin * (upper + x.lpNorm<Eigen::Infinity>()) < radius) continue;
+    }
+    radius = std::max(radius, hullDistance(points, x));
   }
   return radius;
 }

@@ -130,7 +130,7 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
         break;
       }
       // Step 4: Brent along the direction, r from eq. 34 at every trial point.
-      const RadiusNear radius_near(result.points, targets, distance);
+      const RadiusNear radius_near(result.points, targets, pd);
       auto phi = [&](double t) {
         for (std::size_t i = 0; i < n; ++i) trial[i] = result.points[i] + t * direction[i];
         return objective.volume(trial, radius_near(trial));

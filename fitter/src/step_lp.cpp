@@ -127,8 +127,7 @@ std::optional<std::vector<double>> solveStepLp(const VolumeGradient& cost,
   put_abortfunc(lp.get(), abortAfterPolls, &polls);
   std::vector<double> y(columns);
   std::vector<std::pair<double, std::uint32_t>> violated;  // (-excess, row): most violated first
-  std::vector<bool> in_lp(constraints.size(),
-                          false);  // added by a round (the first set is not read)
+  std::vector<bool> in_lp(constraints.size(), false);      // the rows the rounds added
   for (;;) {
     const int status = solve(lp.get());
     if (status != OPTIMAL && status != SUBOPTIMAL) return std::nullopt;

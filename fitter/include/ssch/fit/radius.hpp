@@ -8,12 +8,14 @@
 // guarantee is established afterwards by validation.hpp.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <utility>
 #include <vector>
 
+#include "ssch/point_distance.hpp"
 #include "ssch/ssch.hpp"
 
 namespace ssch::fit {
@@ -31,21 +33,36 @@ double enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3
                               double limit, std::size_t& start);
 
 /// The target distances at reference points P0, sorted by decreasing distance, for evaluating
-/// r(P) at P near P0 quickly: conv P lies within max_i |p_i - p0_i| of conv P0 (Hausdorff), so
-/// d(x, conv P) <= d(x, conv P0) + max_i |p_i - p0_i|, and targets whose bound cannot reach the
-/// running maximum are skipped. The result equals enclosingRadius up to GJK precision.
+/// r(P) at P near P0 quickly. Two upper bounds on d(x, conv P) let it skip a target whose bound
+/// is below the running maximum, without its GJK:
+///  - Hausdorff: conv P lies within max_i |p_i - p0_i| of conv P0, so
+///    d(x, conv P) <= d(x, conv P0) + max_i |p_i - p0_i|. It falls with the sorted order, so the
+///    scan stops at the first target below it.
+///  - The moved closest point: x's closest point of conv P0 is sum_k w_k p0_k (barycentric), and
+///    sum_k w_k p_k lies in conv P, so d(x, conv P) <= |x - sum_k w_k p_k|. Per target, and much
+///    tighter on a smooth body, where thousands of targets lie within the Hausdorff margin of the
+///    maximum (measured: the line search was 42 % of a 45,000-corner fit).
+/// The target of the largest distance is never skipped, so the result is bit for bit the
+/// largest hullDistance, as enclosingRadius gives it.
 class RadiusNear {
  public:
   RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets);
-  /// With the distances d(p*_j, conv P0) already known (one per target).
+  /// With the distances at P0 already known: pointDistance({reference, 0}, targets[j]) for each j.
   RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets,
-             std::span<const double> distances);
+             std::span<const PointDistance> at_reference);
   double operator()(std::span<const Vec3> points) const;
 
  private:
+  struct Target {
+    double distance;  ///< d(p*_j, conv P0)
+    std::uint32_t index;
+    int count;                           ///< generating points of the closest point at P0
+    std::array<std::uint32_t, 4> point;  ///< their indices
+    std::array<double, 4> weight;        ///< and barycentric weights
+  };
   std::vector<Vec3> reference_;
   std::span<const Vec3> targets_;
-  std::vector<std::pair<double, std::uint32_t>> sorted_;  ///< (d(p*_j, conv P0), j), decreasing
+  std::vector<Target> sorted_;  ///< by decreasing distance
 };
 
 }  // namespace ssch::fit
