@@ -10,9 +10,7 @@
 
 #include <array>
 #include <cstdint>
-#include <limits>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "ssch/point_distance.hpp"
@@ -54,8 +52,8 @@ class RadiusNear {
 
  private:
   struct Target {
-    double distance;  ///< d(p*_j, conv P0)
-    std::uint32_t index;
+    double distance;                     ///< d(p*_j, conv P0)
+    std::uint32_t index;                 ///< j, its place in the targets
     int count;                           ///< generating points of the closest point at P0
     std::array<std::uint32_t, 4> point;  ///< their indices
     std::array<double, 4> weight;        ///< and barycentric weights
