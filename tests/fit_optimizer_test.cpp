@@ -102,9 +102,20 @@ TEST(FitRadius, Eq34IsTheLargestHullDistance) {
     expected = std::max(expected, oracle::bruteForcePointHullDistance(points, x));
   }
   EXPECT_NEAR(enclosingRadius(points, targets), expected, 1e-12);
-  std::size_t start = 17;
-  EXPECT_NEAR(enclosingRadiusBounded(points, targets, 1e9, start), expected, 1e-12);
-  EXPECT_GT(enclosingRadiusBounded(points, targets, 0.1, start), 0.1);  // stops early, above
+  FarTargets far;
+  const BoundedRadius complete = enclosingRadiusBounded(points, targets, 1e9, far);
+  EXPECT_TRUE(complete.complete);
+  EXPECT_EQ(complete.radius, enclosingRadius(points, targets));  // bit for bit
+  EXPECT_TRUE(far.indices().empty());
+  const BoundedRadius early = enclosingRadiusBounded(points, targets, 0.1, far);
+  EXPECT_FALSE(early.complete);
+  EXPECT_GT(early.radius, 0.1);  // stops early, above
+  ASSERT_EQ(far.indices().size(), 1u);
+  EXPECT_EQ(early.radius, hullDistance(points, targets[far.indices()[0]]));
+  // With probes that do not stop it, the scan still measures every target.
+  const BoundedRadius again = enclosingRadiusBounded(points, targets, complete.radius, far);
+  EXPECT_TRUE(again.complete);
+  EXPECT_EQ(again.radius, complete.radius);
   // Near a reference: the same value by the Hausdorff bound.
   const RadiusNear near(points, targets);
   std::vector<Vec3> moved = points;
@@ -116,6 +127,22 @@ TEST(FitRadius, Eq34IsTheLargestHullDistance) {
 // skipped, so the value is bit for bit the largest distance. On a smooth body most targets lie
 // near the maximum, where the per-target bound does the skipping; far from the origin, rounding
 // of the coordinates matters more than that of the distances.
+TEST(FitRadius, FarTargetsKeepTheMostRecentFirstWithoutRepeats) {
+  FarTargets far;
+  for (std::uint32_t j = 0; j < 20; ++j) far.remember(j);  // 0..3 drop out
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t j = 19; j >= 4; --j) expected.push_back(j);
+  EXPECT_EQ(std::vector<std::uint32_t>(far.indices().begin(), far.indices().end()), expected);
+  far.remember(10);  // already there: moves to the front, nothing drops out
+  expected.erase(std::find(expected.begin(), expected.end(), 10u));
+  expected.insert(expected.begin(), 10u);
+  EXPECT_EQ(std::vector<std::uint32_t>(far.indices().begin(), far.indices().end()), expected);
+  far.remember(3);  // new and full: the oldest (4) drops out
+  expected.pop_back();
+  expected.insert(expected.begin(), 3u);
+  EXPECT_EQ(std::vector<std::uint32_t>(far.indices().begin(), far.indices().end()), expected);
+}
+
 TEST(FitRadius, NearAReferenceItIsTheLargestDistanceBitForBit) {
   Random random(11);
   for (const double offset : {0.0, 1000.0}) {
@@ -131,7 +158,9 @@ TEST(FitRadius, NearAReferenceItIsTheLargestDistanceBitForBit) {
                             Vec3::Constant(offset));
       }
       const RadiusNear near(reference, targets);
-      for (const double step : {0.0, 1e-9, 1e-5, 1e-3, 0.05}) {
+      // 3,000 targets, of which RadiusNear sorts the largest 1,024: the large steps make it scan
+      // the others too.
+      for (const double step : {0.0, 1e-9, 1e-5, 1e-3, 0.05, 0.2}) {
         std::vector<Vec3> moved = reference;
         for (Vec3& p : moved) p += step * random.inBox(1.0);
         EXPECT_EQ(near(moved), enclosingRadius(moved, targets))

@@ -349,7 +349,7 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
 
   auto work = [&] {
     std::vector<Vec3> points(n);
-    std::size_t start = 0;  // scan hint, per thread: only affects how early restarts are dropped
+    FarTargets far;  // per thread: only affects how early restarts are dropped
     try {
       for (int chunk; (chunk = next_chunk.fetch_add(1)) < chunks;) {
         const int begin = first + chunk * kChunk;
@@ -361,9 +361,11 @@ std::vector<InitialGuess> randomInitialGuesses(const FitObjective& objective,
             const SschMeasures hull = measure({points, 0.0});
             const double limit = bound.load(std::memory_order_relaxed);
             if (steinerVolume(hull, 0.0) > limit) continue;
-            double r = enclosingRadiusBounded(points, targets, radiusAtVolume(hull, limit), start);
-            if (steinerVolume(hull, r) > limit) continue;  // r only grows with more targets
-            r = enclosingRadius(points, targets);          // the scan may have stopped early
+            const BoundedRadius bounded =
+                enclosingRadiusBounded(points, targets, radiusAtVolume(hull, limit), far);
+            if (steinerVolume(hull, bounded.radius) > limit) continue;  // r(P) is not smaller
+            // The limit is only a hint at the volume's bound: an early stop may still be below it.
+            const double r = bounded.complete ? bounded.radius : enclosingRadius(points, targets);
             candidate.volume = steinerVolume(hull, r);
             candidate.radius = r;
           } else {  // the paper's estimate (eq. 32): no shortcut, every restart is evaluated

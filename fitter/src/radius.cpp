@@ -17,24 +17,35 @@ double enclosingRadius(std::span<const Vec3> points, std::span<const Vec3> targe
   return radius;
 }
 
-double enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3> targets,
-                              double limit, std::size_t& start) {
-  const std::size_t m = targets.size();
-  if (m == 0) return 0.0;
-  if (start >= m) start = 0;
-  double radius = 0.0;
-  std::size_t best = start;
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t j = start + k < m ? start + k : start + k - m;
+void FarTargets::remember(std::uint32_t j) {
+  const auto first = index_.begin();
+  const auto end = first + static_cast<std::ptrdiff_t>(size_);
+  auto slot = std::find(first, end, j);  // j's place, or else a free slot, or else the oldest
+  if (slot == end && size_ < index_.size()) ++size_;
+  if (slot == index_.end()) --slot;
+  std::rotate(first, slot, slot + 1);
+  index_[0] = j;
+}
+
+BoundedRadius enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3> targets,
+                                     double limit, FarTargets& far) {
+  for (const std::uint32_t j : far.indices()) {
     const double d = hullDistance(points, targets[j]);
-    if (d > radius) {
-      radius = d;
-      best = j;
-      if (radius > limit) break;
+    if (d > limit) {
+      far.remember(j);
+      return {d, false};
     }
   }
-  start = best;
-  return radius;
+  // The probes are measured again here: the max over every target is then enclosingRadius's.
+  double radius = 0.0;
+  for (std::size_t j = 0; j < targets.size(); ++j) {
+    radius = std::max(radius, hullDistance(points, targets[j]));
+    if (radius > limit) {
+      far.remember(static_cast<std::uint32_t>(j));
+      return {radius, false};
+    }
+  }
+  return {radius, true};
 }
 
 namespace {
@@ -51,6 +62,11 @@ std::vector<PointDistance> distancesTo(std::span<const Vec3> points,
 /// the distances and the rounding of the bounds.
 constexpr double kMargin = 1e-12;
 
+/// A distance's upper bound is below the running maximum, by more than the margin.
+bool below(double bound, double radius) {
+  return bound + kMargin * bound < radius;
+}
+
 }  // namespace
 
 RadiusNear::RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets)
@@ -60,16 +76,21 @@ RadiusNear::RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> ta
                        std::span<const PointDistance> at_reference)
     : reference_(reference.begin(), reference.end()), targets_(targets) {
   assert(at_reference.size() == targets.size());
-  sorted_.reserve(targets.size());
+  targets_by_distance_.reserve(targets.size());
   for (std::size_t j = 0; j < targets.size(); ++j) {
     const PointDistance& pd = at_reference[j];
-    sorted_.push_back(
+    targets_by_distance_.push_back(
         {pd.hull_distance, static_cast<std::uint32_t>(j), pd.count, pd.index, pd.weight});
   }
   // Decreasing distance; ties by index, so the order is deterministic.
-  std::sort(sorted_.begin(), sorted_.end(), [](const Target& l, const Target& r) {
+  auto decreasing = [](const Target& l, const Target& r) {
     return l.distance != r.distance ? l.distance > r.distance : l.index < r.index;
-  });
+  };
+  const auto first = targets_by_distance_.begin();
+  const auto sorted_end =
+      first + static_cast<std::ptrdiff_t>(std::min(kSorted, targets_by_distance_.size()));
+  std::nth_element(first, sorted_end, targets_by_distance_.end(), decreasing);
+  std::sort(first, sorted_end, decreasing);
 }
 
 double RadiusNear::operator()(std::span<const Vec3> points) const {
@@ -78,10 +99,24 @@ double RadiusNear::operator()(std::span<const Vec3> points) const {
   for (std::size_t i = 0; i < points.size(); ++i) {
     shift = std::max(shift, (points[i] - reference_[i]).norm());
   }
-  double radius = 0.0;
-  for (const Target& t : sorted_) {
-    const double hausdorff = t.distance + shift;
-    if (hausdorff + kMargin * hausdorff < radius) break;
+  const std::span<const Target> all(targets_by_distance_);
+  const std::size_t sorted = std::min(kSorted, all.size());
+  double radius = scan(all.first(sorted), true, points, shift, 0.0);
+  // The others' distances are at most the last sorted one's, so one Hausdorff bound skips them
+  // all; it does unless the points moved far.
+  if (sorted < all.size() && !below(all[sorted - 1].distance + shift, radius)) {
+    radius = scan(all.subspan(sorted), false, points, shift, radius);
+  }
+  return radius;
+}
+
+double RadiusNear::scan(std::span<const Target> targets, bool sorted, std::span<const Vec3> points,
+                        double shift, double radius) const {
+  for (const Target& t : targets) {
+    if (below(t.distance + shift, radius)) {
+      if (sorted) break;  // and so are all after it
+      continue;
+    }
     const Vec3& x = targets_[t.index];
     if (t.count > 0) {
       Vec3 moved = Vec3::Zero();

@@ -24,11 +24,33 @@ double hullDistance(std::span<const Vec3> points, const Vec3& x);
 /// r(P) of eq. 34 over `targets`.
 double enclosingRadius(std::span<const Vec3> points, std::span<const Vec3> targets);
 
-/// r(P) of eq. 34, or, as soon as some distance exceeds `limit`, that distance (a lower bound on
-/// r(P) that is > limit). `start` is where the scan begins (it wraps around); on return it is the
-/// index of the largest distance seen, a good start for the next, similar P.
-double enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3> targets,
-                              double limit, std::size_t& start);
+/// The targets that last ended an enclosingRadiusBounded scan early, most recent first. Random
+/// picks of one body's hull vertices tend to leave the same regions far from their hull, so one of
+/// these usually exceeds the next pick's limit too. Measured on a smooth 45,000-corner body at
+/// n = 4 (6,000 picks): a scan in index order from the last maximum read 7,200 targets per pick;
+/// with these first, 1,200 (375 per early stop), and 98 % of the early stops were one of these.
+class FarTargets {
+ public:
+  static constexpr int kCapacity = 16;
+  std::span<const std::uint32_t> indices() const { return {index_.data(), size_}; }
+  /// Puts `j` first; the oldest drops out when full.
+  void remember(std::uint32_t j);
+
+ private:
+  std::array<std::uint32_t, kCapacity> index_{};
+  std::size_t size_ = 0;
+};
+
+/// What enclosingRadiusBounded found.
+struct BoundedRadius {
+  double radius;  ///< r(P) if `complete`; else a distance > limit, so a lower bound on r(P)
+  bool complete;  ///< every target was measured: `radius` is enclosingRadius's, bit for bit
+};
+
+/// r(P) of eq. 34, or, as soon as some distance exceeds `limit`, that distance. `far` is tried
+/// first and learns the target that stopped the scan; it only changes how soon a scan stops.
+BoundedRadius enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3> targets,
+                                     double limit, FarTargets& far);
 
 /// The target distances at reference points P0, sorted by decreasing distance, for evaluating
 /// r(P) at P near P0 quickly. Two upper bounds on d(x, conv P) let it skip a target whose bound
@@ -42,6 +64,8 @@ double enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3
 ///    maximum (measured: the line search was 42 % of a 45,000-corner fit).
 /// The target of the largest distance is never skipped, so the result is bit for bit the
 /// largest hullDistance, as enclosingRadius gives it.
+/// Only the kSorted largest distances are sorted: the Hausdorff bound ends almost every scan
+/// among them, and sorting all 45,000 targets of a smooth body took 8 % of its fit.
 class RadiusNear {
  public:
   RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets);
@@ -58,9 +82,16 @@ class RadiusNear {
     std::array<std::uint32_t, 4> point;  ///< their indices
     std::array<double, 4> weight;        ///< and barycentric weights
   };
+  static constexpr std::size_t kSorted = 1024;
+  /// Scans `targets` for r(P) > `radius`, skipping by both bounds; stops at the first Hausdorff
+  /// bound below the running maximum if `sorted` (by decreasing distance).
+  double scan(std::span<const Target> targets, bool sorted, std::span<const Vec3> points,
+              double shift, double radius) const;
+
   std::vector<Vec3> reference_;
   std::span<const Vec3> targets_;
-  std::vector<Target> sorted_;  ///< by decreasing distance
+  /// The kSorted largest distances, sorted by decreasing distance, then the rest in no order.
+  std::vector<Target> targets_by_distance_;
 };
 
 }  // namespace ssch::fit
