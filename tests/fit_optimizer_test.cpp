@@ -170,6 +170,52 @@ TEST(FitRadius, NearAReferenceItIsTheLargestDistanceBitForBit) {
   }
 }
 
+// TargetDistances measures only the targets that can reach the threshold. Against brute force:
+// every bound holds, every target at or above the threshold is measured (exactly pointDistance),
+// and the radius is enclosingRadius's bit for bit, as P moves by steps of every size.
+TEST(FitRadius, TargetDistancesBoundWhatTheyDoNotMeasure) {
+  Random random(13);
+  std::vector<Vec3> targets;
+  for (int j = 0; j < 2000; ++j) {
+    targets.push_back(random.onSphere().cwiseProduct(Vec3(0.1, 0.05, 0.2)));
+  }
+  for (int n : {1, 3, 4, 8}) {
+    std::vector<Vec3> points;
+    for (int i = 0; i < n; ++i) {
+      points.push_back(0.8 * random.onSphere().cwiseProduct(Vec3(0.1, 0.05, 0.2)));
+    }
+    TargetDistances distances(targets);
+    std::size_t skipped = 0;
+    for (int move = 0; move < 40; ++move) {
+      // Mostly small steps, as the SLP's late iterations take; some large; some none.
+      const double step = move % 10 == 9 ? 0.05 : move % 5 == 4 ? 0.0 : 1e-4 * (move % 4);
+      for (Vec3& p : points) p += step * random.inBox(1.0);
+      const double exact = enclosingRadius(points, targets);
+      // Thresholds below r(P) as the SLP passes them, and one above (a too optimistic r).
+      const double threshold = move % 7 == 6 ? 1.01 * exact : exact - 0.01 * (move % 3);
+      const double radius = distances.update(points, threshold);
+      EXPECT_EQ(radius, exact) << "n " << n << ", move " << move;
+      for (std::size_t j = 0; j < targets.size(); ++j) {
+        const double truth = oracle::bruteForcePointHullDistance(points, targets[j]);
+        const PointDistance& pd = distances.distances()[j];
+        if (distances.measured(j)) {
+          ASSERT_EQ(pd.hull_distance, pointDistance({points, 0.0}, targets[j]).hull_distance);
+        } else {
+          ++skipped;
+          ASSERT_GE(pd.hull_distance, truth - 1e-15) << "j " << j;
+          ASSERT_LT(truth, threshold) << "j " << j;
+        }
+      }
+      // RadiusNear takes the bounds in place of distances, as the SLP's line search does.
+      const RadiusNear near(points, targets, distances.distances());
+      std::vector<Vec3> moved = points;
+      for (Vec3& p : moved) p += 1e-3 * random.inBox(1.0);
+      EXPECT_EQ(near(moved), enclosingRadius(moved, targets)) << "n " << n << ", move " << move;
+    }
+    EXPECT_GT(skipped, targets.size() * 10) << "n " << n;  // it does skip
+  }
+}
+
 TEST(FitLineSearch, BrentFindsTheMinimumOfSmoothAndKinkedFunctions) {
   const BrentResult smooth =
       brentMinimize([](double t) { return (t - 0.7) * (t - 0.7) + 1.0; }, 0.0, 2.0, 1.0);

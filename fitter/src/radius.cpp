@@ -67,7 +67,68 @@ bool below(double bound, double radius) {
   return bound + kMargin * bound < radius;
 }
 
+/// |x - sum_k w_k p_k| over k < count, an upper bound on d(x, conv P) for convex weights w of
+/// any P's closest point, raised by the margin. The weights sum to 1 only up to rounding, so the
+/// moved point is off by rounding of the coordinates' size, not of the distance's: the margin is
+/// relative to both.
+double movedClosestBound(int count, const std::array<std::uint32_t, 4>& index,
+                         const std::array<double, 4>& weight, std::span<const Vec3> points,
+                         const Vec3& x) {
+  Vec3 moved = Vec3::Zero();
+  for (int k = 0; k < count; ++k) moved += weight[k] * points[index[k]];
+  const double upper = (x - moved).norm();
+  return upper + kMargin * (upper + x.lpNorm<Eigen::Infinity>());
+}
+
 }  // namespace
+
+TargetDistances::TargetDistances(std::span<const Vec3> targets)
+    : targets_(targets), distances_(targets.size()), measured_(targets.size(), 0) {}
+
+void TargetDistances::measure(std::size_t j) {
+  distances_[j] = pointDistance({points_, 0.0}, targets_[j]);
+  measured_[j] = 1;
+}
+
+double TargetDistances::update(std::span<const Vec3> points, double threshold) {
+  const bool first = points_.empty();
+  double shift = 0.0;
+  for (std::size_t i = 0; !first && i < points.size(); ++i) {
+    shift = std::max(shift, (points[i] - points_[i]).norm());
+  }
+  points_.assign(points.begin(), points.end());
+  const std::size_t m = targets_.size();
+  for (std::size_t j = 0; j < m; ++j) {
+    PointDistance& pd = distances_[j];
+    if (first) {
+      measure(j);
+    } else if (shift > 0.0) {  // the last P's distances and bounds become bounds at this P
+      measured_[j] = 0;
+      double bound = pd.hull_distance + shift;
+      bound += kMargin * bound;
+      if (pd.count > 0) {
+        bound =
+            std::min(bound, movedClosestBound(pd.count, pd.index, pd.weight, points, targets_[j]));
+      }
+      pd.hull_distance = bound;
+    }
+    if (!measured_[j] && !below(pd.hull_distance, threshold)) measure(j);
+  }
+  double radius = 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    if (measured_[j]) radius = std::max(radius, distances_[j].hull_distance);
+  }
+  // Every bound left is below the threshold; if the largest distance is not, it is r(P).
+  if (radius < threshold) {
+    for (std::size_t j = 0; j < m; ++j) {
+      if (!measured_[j]) {
+        measure(j);
+        radius = std::max(radius, distances_[j].hull_distance);
+      }
+    }
+  }
+  return radius;
+}
 
 RadiusNear::RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets)
     : RadiusNear(reference, targets, distancesTo(reference, targets)) {}
@@ -118,14 +179,7 @@ double RadiusNear::scan(std::span<const Target> targets, bool sorted, std::span<
       continue;
     }
     const Vec3& x = targets_[t.index];
-    if (t.count > 0) {
-      Vec3 moved = Vec3::Zero();
-      for (int k = 0; k < t.count; ++k) moved += t.weight[k] * points[t.point[k]];
-      // The weights sum to 1 only up to rounding, so moved is off by rounding of the
-      // coordinates' size, not of the distance's: the margin is relative to both.
-      const double upper = (x - moved).norm();
-      if (upper + kMargin * (upper + x.lpNorm<Eigen::Infinity>()) < radius) continue;
-    }
+    if (t.count > 0 && movedClosestBound(t.count, t.point, t.weight, points, x) < radius) continue;
     radius = std::max(radius, hullDistance(points, x));
   }
   return radius;

@@ -57,20 +57,15 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
 
   LocalResult result;
   result.points = std::move(start);
-  std::vector<PointDistance> pd(targets.size());
-  std::vector<double> distance(targets.size());
-  // r(P) of eq. 34, the constraint distances and the volume at the current points.
-  auto evaluate = [&] {
-    double r = 0.0;
-    for (std::size_t j = 0; j < targets.size(); ++j) {
-      pd[j] = pointDistance({result.points, 0.0}, targets[j]);
-      distance[j] = pd[j].hull_distance;
-      r = std::max(r, distance[j]);
-    }
-    result.radius = r;
-    result.volume = objective.volume(result.points, r);
+  // The constraint distances: measured where they can bind (the rows of step 2) or decide r(P).
+  TargetDistances distances(targets);
+  // r(P) of eq. 34 and the volume at the current points; `threshold` as in update: a lower bound
+  // on r(P) makes it measure few targets.
+  auto evaluate = [&](double threshold) {
+    result.radius = distances.update(result.points, threshold);
+    result.volume = objective.volume(result.points, result.radius);
   };
-  evaluate();
+  evaluate(0.0);
 
   std::vector<Vec3> gradient(n);
   std::vector<Linearised> constraints;
@@ -95,10 +90,15 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
     constraints.clear();
     constrained.clear();
     const double reach = 2.0 * kRadiusReach * step;
+    distances.update(result.points, r - reach);  // the same P: measures what may now bind
+    const std::span<const PointDistance> pd = distances.distances();
     for (std::size_t j = 0; j < targets.size(); ++j) {
-      if (!(distance[j] > 0.0) || r - distance[j] > reach) continue;
+      // A target not measured is below r - reach.
+      if (!distances.measured(j)) continue;
+      const double distance = pd[j].hull_distance;
+      if (!(distance > 0.0) || r - distance > reach) continue;
       Linearised a;
-      a.distance = distance[j];
+      a.distance = distance;
       if (!numeric) {
         pointDistanceGradient(pd[j], gradient);
         for (int k = 0; k < pd[j].count; ++k) {
@@ -143,13 +143,14 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
       if (best.value < volume) {
         const std::vector<Vec3> previous = result.points;
         for (std::size_t i = 0; i < n; ++i) result.points[i] += best.x * direction[i];
-        evaluate();
+        // The line search's r at these points; measured again here, exactly.
+        evaluate(radius_near(result.points));
         if (result.volume < volume) {
           achieved = best.x * largest;
           grow = best.x >= kFullStep;
         } else {  // the pruned radius of the line search was a rounding error too optimistic
           result.points = previous;
-          evaluate();
+          evaluate(r);
         }
       }
     }

@@ -52,6 +52,34 @@ struct BoundedRadius {
 BoundedRadius enclosingRadiusBounded(std::span<const Vec3> points, std::span<const Vec3> targets,
                                      double limit, FarTargets& far);
 
+/// The distances of all targets to conv P as the SLP moves P, measured (pointDistance) only
+/// where they can matter. After update(P, threshold), every target whose distance at P can be at
+/// least `threshold` holds its exact PointDistance at P (measured), and every other an upper bound
+/// on its distance in `hull_distance`, with the closest point's weights of an earlier P: those
+/// still give a point of conv P, which RadiusNear's bounds need. A bound follows P by the smaller
+/// of RadiusNear's two bounds (Hausdorff, and the closest point moved with its weights).
+/// The SLP's LP keeps only the targets within about 2 sqrt(3) x the step of r(P); measuring all
+/// of them at every step made a smooth 45,000-corner body's fit at n = 4 take 1.18 x the CPU.
+class TargetDistances {
+ public:
+  explicit TargetDistances(std::span<const Vec3> targets);
+  /// Moves to `points` (n points, the same n every call) and measures as above. Returns r(P) of
+  /// eq. 34, bit for bit enclosingRadius's: the largest measured distance, and when none reaches
+  /// `threshold`, every target is measured.
+  double update(std::span<const Vec3> points, double threshold);
+  /// Per target at the last update's P: exact if measured, else an upper bound (see above).
+  std::span<const PointDistance> distances() const { return distances_; }
+  bool measured(std::size_t j) const { return measured_[j] != 0; }
+
+ private:
+  void measure(std::size_t j);
+
+  std::span<const Vec3> targets_;
+  std::vector<Vec3> points_;  ///< P of the last update; empty before the first
+  std::vector<PointDistance> distances_;
+  std::vector<std::uint8_t> measured_;
+};
+
 /// The target distances at reference points P0, sorted by decreasing distance, for evaluating
 /// r(P) at P near P0 quickly. Two upper bounds on d(x, conv P) let it skip a target whose bound
 /// is below the running maximum, without its GJK:
@@ -69,7 +97,9 @@ BoundedRadius enclosingRadiusBounded(std::span<const Vec3> points, std::span<con
 class RadiusNear {
  public:
   RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets);
-  /// With the distances at P0 already known: pointDistance({reference, 0}, targets[j]) for each j.
+  /// With the distances at P0 already known: pointDistance({reference, 0}, targets[j]) for each
+  /// j, or in place of some an upper bound on d(p*_j, conv P0) with any convex weights of the
+  /// points (TargetDistances::distances()); both bounds hold for those as well.
   RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets,
              std::span<const PointDistance> at_reference);
   double operator()(std::span<const Vec3> points) const;

@@ -32,7 +32,9 @@
 // difference of a 1-Lipschitz function has the same bound), and at the LP
 // optimum r + dr >= r - sqrt(3) s, so a constraint with d_j < r - 2 sqrt(3) s is slack; dr is
 // bounded to [max(-r, -sqrt(3) s), sqrt(3) s], which holds at the optimum. Constraints of
-// targets inside conv P (d_j = 0, zero gradient) reduce to r + dr >= 0, a bound.
+// targets inside conv P (d_j = 0, zero gradient) reduce to r + dr >= 0, a bound. A target whose
+// distance an upper bound already puts below r - 2 sqrt(3) s is not measured at all
+// (TargetDistances, radius.hpp): the LP is the same, row for row.
 #pragma once
 
 #include <functional>
