@@ -150,8 +150,8 @@ TEST(Gjk, FlopsAreDeterministicAndWithinTheDocumentedWorstCase) {
   const GjkResult first = gjkDistance({a, 0}, {b, 0});
   const GjkResult second = gjkDistance({a, 0}, {b, 0});
   EXPECT_EQ(first.flops, second.flops);
-  EXPECT_LE(first.flops, gjkWorstCaseBeginFlops(16, 8) +
-                             gjkWorstCaseIterationFlops(16, 8) * first.iterations);
+  EXPECT_LE(first.flops,
+            gjkWorstCaseBeginFlops(16, 8) + gjkWorstCaseIterationFlops(16, 8) * first.iterations);
   EXPECT_EQ(gjkWorstCaseIterationFlops(16, 8), 12u * (16 + 8) + 9753);
   EXPECT_GT(first.flops, 6u * (16 + 8) * first.iterations);
 }
