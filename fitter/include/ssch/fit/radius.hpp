@@ -92,8 +92,10 @@ class TargetDistances {
 ///    maximum (measured: the line search was 42 % of a 45,000-corner fit).
 /// The target of the largest distance is never skipped, so the result is bit for bit the
 /// largest hullDistance, as enclosingRadius gives it.
-/// Only the kSorted largest distances are sorted: the Hausdorff bound ends almost every scan
-/// among them, and sorting all 45,000 targets of a smooth body took 8 % of its fit.
+/// Only the kSorted largest distances are sorted; sorting all 45,000 targets of a smooth body took
+/// 8 % of its fit. When the last sorted one's Hausdorff bound does not skip all the others at
+/// once, they are scanned in no order, each skipped by its own bounds (on that body, in 49 % of
+/// the line search's evaluations).
 class RadiusNear {
  public:
   RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> targets);
@@ -106,7 +108,7 @@ class RadiusNear {
 
  private:
   struct Target {
-    double distance;                     ///< d(p*_j, conv P0)
+    double distance;                     ///< d(p*_j, conv P0), or an upper bound on it
     std::uint32_t index;                 ///< j, its place in the targets
     int count;                           ///< generating points of the closest point at P0
     std::array<std::uint32_t, 4> point;  ///< their indices
