@@ -164,11 +164,14 @@ double processCpuSeconds() {
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-// The progress bar of ssch-fit: a fit's progress never goes back, ends at 1, and no stage of the
-// fit runs long without reporting. Before, the capsule search of the fewer-points start, the
-// contracted picks' ranking and the refinement reported nothing: the longest silence was 30 % of
-// this fit (the capsule search), now it is 0.9 %. Measured in the process's CPU time on one
-// thread, which a loaded machine does not stretch.
+// The progress bar of ssch-fit: a fit's progress never goes back, ends at 1, no stage of the
+// fit runs long without reporting, and it does not leap while work is left. Before, the capsule
+// search of the fewer-points start, the contracted picks' ranking and the refinement reported
+// nothing: the longest silence was 30 % of this fit (the capsule search), now it is about 2 %.
+// And an SLP run that converged kept only its iterations' part of its share (16 of 200, say)
+// until its whole stage ended: the bar leapt by 13 % of its length at 43 % of the CPU time; the
+// largest leap before the end is now 3 %. Measured in the process's CPU time on one thread,
+// which a loaded machine does not stretch.
 TEST(FitRestarts, ProgressRisesThroughEveryStageOfTheSearch) {
   Random random(9);
   const BodyPoints body = prepareBody(cloud(random, 400), "cloud");
@@ -189,9 +192,20 @@ TEST(FitRestarts, ProgressRisesThroughEveryStageOfTheSearch) {
     longest_silence = std::max(longest_silence, reports[k].second - reports[k - 1].second);
   }
   longest_silence = std::max(longest_silence, total - reports.back().second);
-  std::printf("%zu reports in %.2f s of CPU; the longest silence %.3f s (%.1f %%)\n",
-              reports.size(), total, longest_silence, 100.0 * longest_silence / total);
+  // At the end a rise may be large and immediate: a block whose best repeats an earlier one's
+  // needs no refinement.
+  double largest_leap = 0.0;
+  for (std::size_t k = 1; k < reports.size(); ++k) {
+    if (reports[k].second < 0.99 * total) {
+      largest_leap = std::max(largest_leap, reports[k].first - reports[k - 1].first);
+    }
+  }
+  std::printf(
+      "%zu reports in %.2f s of CPU; the longest silence %.3f s (%.1f %%); the largest "
+      "leap before the end %.3f\n",
+      reports.size(), total, longest_silence, 100.0 * longest_silence / total, largest_leap);
   EXPECT_LT(longest_silence, 0.1 * total);
+  EXPECT_LT(largest_leap, 0.08);
 }
 
 }  // namespace

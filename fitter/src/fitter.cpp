@@ -102,6 +102,8 @@ std::vector<LocalResult> optimizeStarts(const FitObjective& objective,
           };
         }
         results[k] = optimizeLocally(objective, starts[k].points, options, on_iteration);
+        // A run that converged has used its share, though not its whole iteration budget.
+        if (on_iteration) on_iteration(std::max(1, options.slp.max_iterations));
         if (!(results[k].volume <= starts[k].volume)) {
           results[k].points = starts[k].points;
           results[k].radius = starts[k].radius;
