@@ -22,7 +22,7 @@ constexpr double kFullStep = 0.9;
 /// targets `constrained` with step h, one coordinate of P at a time.
 void numericConstraintGradients(std::span<const Vec3> points, std::span<const Vec3> targets,
                                 const std::vector<std::uint32_t>& constrained, double h,
-                                std::vector<Linearised>& constraints) {
+                                std::span<Linearised> constraints) {
   std::vector<Vec3> moved(points.begin(), points.end());
   for (Linearised& a : constraints) {
     a.index.resize(points.size());
@@ -87,7 +87,9 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
     const bool numeric = options.derivatives == Derivatives::kNumeric;
     const VolumeGradient cost = numeric ? objective.volumeGradient(result.points, r, step)
                                         : objective.volumeGradient(result.points, r);
-    constraints.clear();
+    // Rows [0, rows) of `constraints` are this step's; the others keep their vectors' capacity, so
+    // a step allocates nothing per row (on the ellipsoid, thousands of rows each took two mallocs).
+    std::size_t rows = 0;
     constrained.clear();
     const double reach = 2.0 * kRadiusReach * step;
     distances.update(result.points, r - reach);  // the same P: measures what may now bind
@@ -97,8 +99,11 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
       if (!distances.measured(j)) continue;
       const double distance = pd[j].hull_distance;
       if (!(distance > 0.0) || r - distance > reach) continue;
-      Linearised a;
+      if (rows == constraints.size()) constraints.emplace_back();
+      Linearised& a = constraints[rows++];
       a.distance = distance;
+      a.index.clear();
+      a.gradient.clear();
       if (!numeric) {
         pointDistanceGradient(pd[j], gradient);
         for (int k = 0; k < pd[j].count; ++k) {
@@ -106,15 +111,13 @@ LocalResult optimizeSlp(const FitObjective& objective, std::vector<Vec3> start,
           a.gradient.push_back(gradient[pd[j].index[k]]);
         }
       }
-      constraints.push_back(std::move(a));
       constrained.push_back(static_cast<std::uint32_t>(j));
     }
-    if (numeric) {
-      numericConstraintGradients(result.points, targets, constrained, step, constraints);
-    }
+    const std::span<Linearised> step_rows(constraints.data(), rows);
+    if (numeric) numericConstraintGradients(result.points, targets, constrained, step, step_rows);
 
     // Step 3: the LP step.
-    const std::optional<std::vector<double>> y = solveStepLp(cost, constraints, r, step);
+    const std::optional<std::vector<double>> y = solveStepLp(cost, step_rows, r, step);
     double achieved = 0.0;
     bool grow = false;  // the line search took (about) the whole LP step
     if (!y) {
