@@ -64,9 +64,7 @@ LocalResult optimizeLocally(const FitObjective& objective, const std::vector<Vec
       nlopt.algorithm = NloptAlgorithm::kCobyla;
       break;
   }
-  LocalResult result = optimizeNlopt(objective, start, nlopt);
-  if (progress) progress(options.slp.max_iterations);
-  return result;
+  return optimizeNlopt(objective, start, nlopt);
 }
 
 int threadCount(const FitOptions& options) {
@@ -102,7 +100,8 @@ std::vector<LocalResult> optimizeStarts(const FitObjective& objective,
           };
         }
         results[k] = optimizeLocally(objective, starts[k].points, options, on_iteration);
-        // A run that converged has used its share, though not its whole iteration budget.
+        // A run that converged has used its share, though not its whole iteration budget (and
+        // NLopt's runs report no iterations).
         if (on_iteration) on_iteration(std::max(1, options.slp.max_iterations));
         if (!(results[k].volume <= starts[k].volume)) {
           results[k].points = starts[k].points;

@@ -62,6 +62,13 @@ std::vector<PointDistance> distancesTo(std::span<const Vec3> points,
 /// the distances and the rounding of the bounds.
 constexpr double kMargin = 1e-12;
 
+/// max_i |a_i - b_i|: conv A lies within it of conv B (Hausdorff).
+double largestShift(std::span<const Vec3> a, std::span<const Vec3> b) {
+  double shift = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) shift = std::max(shift, (a[i] - b[i]).norm());
+  return shift;
+}
+
 /// A distance's upper bound is below the running maximum, by more than the margin.
 bool below(double bound, double radius) {
   return bound + kMargin * bound < radius;
@@ -92,12 +99,11 @@ void TargetDistances::measure(std::size_t j) {
 
 double TargetDistances::update(std::span<const Vec3> points, double threshold) {
   const bool first = points_.empty();
-  double shift = 0.0;
-  for (std::size_t i = 0; !first && i < points.size(); ++i) {
-    shift = std::max(shift, (points[i] - points_[i]).norm());
-  }
+  assert(first || points.size() == points_.size());
+  const double shift = first ? 0.0 : largestShift(points, points_);
   points_.assign(points.begin(), points.end());
   const std::size_t m = targets_.size();
+  double radius = 0.0;  // the largest measured distance
   for (std::size_t j = 0; j < m; ++j) {
     PointDistance& pd = distances_[j];
     if (first) {
@@ -113,10 +119,7 @@ double TargetDistances::update(std::span<const Vec3> points, double threshold) {
       pd.hull_distance = bound;
     }
     if (!measured_[j] && !below(pd.hull_distance, threshold)) measure(j);
-  }
-  double radius = 0.0;
-  for (std::size_t j = 0; j < m; ++j) {
-    if (measured_[j]) radius = std::max(radius, distances_[j].hull_distance);
+    if (measured_[j]) radius = std::max(radius, pd.hull_distance);
   }
   // Every bound left is below the threshold; if the largest distance is not, it is r(P).
   if (radius < threshold) {
@@ -156,10 +159,7 @@ RadiusNear::RadiusNear(std::span<const Vec3> reference, std::span<const Vec3> ta
 
 double RadiusNear::operator()(std::span<const Vec3> points) const {
   assert(points.size() == reference_.size());
-  double shift = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    shift = std::max(shift, (points[i] - reference_[i]).norm());
-  }
+  const double shift = largestShift(points, reference_);
   const std::span<const Target> all(targets_by_distance_);
   const std::size_t sorted = std::min(kSorted, all.size());
   double radius = scan(all.first(sorted), true, points, shift, 0.0);
