@@ -37,6 +37,7 @@ add_library(ssch_fit
   src/nlopt_optimizer.cpp
   src/validation.cpp
   src/canonical_frame.cpp
+  src/fit_cost.cpp
   src/fitter.cpp
   src/mesh_split.cpp
   src/primitive_mesh.cpp

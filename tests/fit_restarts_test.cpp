@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -22,12 +21,14 @@
 #include "ssch/fit/initial_guess.hpp"
 #include "ssch/fit/radius.hpp"
 #include "ssch/volume.hpp"
+#include "support/cpu_seconds.hpp"
 #include "support/source_dir.hpp"
 #include "test_random.hpp"
 
 namespace ssch::fit {
 namespace {
 
+using ssch::test::processCpuSeconds;
 using ssch::test::Random;
 
 std::vector<Vec3> cloud(Random& random, int count) {
@@ -156,12 +157,6 @@ TEST(FitRestarts, SeveralBlocksAreBitIdenticalForAnyThreadCount) {
   EXPECT_EQ(one.shape.points(), three.shape.points());
   EXPECT_EQ(one.stats.best_start, three.stats.best_start);
   EXPECT_EQ(one.stats.slp_starts, three.stats.slp_starts);
-}
-
-double processCpuSeconds() {
-  timespec now{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 // The progress bar of ssch-fit: a fit's progress never goes back, ends at 1, no stage of the

@@ -34,6 +34,7 @@
 #include "cli_support.hpp"
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/fit_config.hpp"
+#include "ssch/fit/fit_cost.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/ignore_pairs.hpp"
 #include "ssch/fit/mesh_loader.hpp"
@@ -294,20 +295,28 @@ int run(const Settings& settings) {
       std::_Exit(1);
     });
   }
+  std::vector<fit::FitOptions> body_options(count, settings.fit);
+  for (std::size_t i = 0; i < count; ++i) {
+    body_options[i].nlopt.stall_guard = guard ? &*guard : nullptr;
+    if (auto it = config.points.find(plan.bodies[i].name); it != config.points.end()) {
+      fit::applyPointsSpec(it->second, body_options[i]);  // checked when the config was read
+    }
+  }
+  // Each body's share of the bar is its expected time (fit_cost.hpp), so that the ETA holds when
+  // a few large bodies take most of it.
+  std::vector<double> expected;
+  for (std::size_t i = 0; i < count; ++i) {
+    expected.push_back(fit::expectedFitSeconds(plan.points[i].hull.size(), body_options[i]));
+  }
+  const fit::ProgressShares shares(expected);
   for (std::size_t i = 0; i < count; ++i) {
     fitting = i;
     const fit::BodyInput& input = plan.bodies[i];
     const std::string label =
         "body " + std::to_string(i + 1) + "/" + std::to_string(count) + " " + input.name;
-    auto progress = [&](double fraction) {
-      bar.update((static_cast<double>(i) + fraction) / static_cast<double>(count), label);
-    };
-    fit::FitOptions options = settings.fit;
-    options.nlopt.stall_guard = guard ? &*guard : nullptr;
-    if (auto it = config.points.find(input.name); it != config.points.end()) {
-      fit::applyPointsSpec(it->second, options);  // checked when the config was read
-    }
-    bodies.push_back({input.name, fit::fitBody(plan.points[i], input.source, options, progress)});
+    auto progress = [&](double fraction) { bar.update(shares.at(i, fraction), label); };
+    bodies.push_back(
+        {input.name, fit::fitBody(plan.points[i], input.source, body_options[i], progress)});
   }
   bar.finish();
 

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "ssch/fit/canonical_frame.hpp"
+#include "ssch/fit/fit_cost.hpp"
 #include "ssch/fit/fit_objective.hpp"
 #include "ssch/fit/initial_guess.hpp"
 #include "ssch/fit/refinement.hpp"
@@ -499,10 +500,17 @@ FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitO
   std::vector<double> volumes;
   FitOptions fixed = options;
   fixed.points_auto = false;
+  // Each n gets its expected share of the bar (fit_cost.hpp): n = 8 takes 10 to 30 times as long
+  // as n = 1. The bar jumps to the end if the search stops before kAutoMaxPoints.
+  std::vector<double> expected;
+  for (int n = 1; n <= kAutoMaxPoints; ++n) {
+    expected.push_back(expectedFitSeconds(canonical.targets.size(), n));
+  }
+  const ProgressShares shares(expected);
   auto fitAt = [&](int n) {
     fixed.points = n;
     auto part = [&](double fraction) {
-      if (progress) progress(std::min(1.0, (n - 1 + fraction) / kAutoMaxPoints));
+      if (progress) progress(shares.at(n - 1, fraction));
     };
     // The fit at n = 1 (for n = 2) or 2 (for n >= 3) is the fewer-points start: reuse it.
     const std::vector<Vec3>* fewer = n < 2 ? nullptr : &canonical_fits[n == 2 ? 0 : 1];
