@@ -1,8 +1,8 @@
 // What fitting a body is expected to cost, for weighing a progress bar: a fit of many bodies (a
 // URDF) or of many n (--points auto) gives each part its share of the bar by its expected time,
 // not an equal share. Baxter's URDF at n = 4 is the case that needs it: its first 6 of 37 links
-// (5 with 2,562 hull corners) take half the time, so with equal shares the bar stood at 16 %
-// when half was done and the ETA was 5 x the time left.
+// (5 with 2,562 hull corners) take half the time, so with equal shares the bar stood at 15 to
+// 18 % at half time and its ETA was 4 to 5 x the time left (measured, README).
 #pragma once
 
 #include <cstddef>
