@@ -100,6 +100,59 @@ TEST_F(FitLoader, ReadsAsciiAndBinaryStlAndObj) {
             "m.obj: ignored 2 points (points and lines enclose no volume)");
 }
 
+// A binary STL stores every corner once per triangle; the loader keeps each position once. The
+// oracle is built here from the float triples written. The loader tells positions apart by their
+// bits, so a corner with a -0 is kept beside its +0 twin (the root-frame transform then makes
+// both +0, and prepareBody merges them).
+TEST_F(FitLoader, AnStlsRepeatedCornersAreKeptOnce) {
+  test::Random random(17);
+  using Bits = std::array<std::uint32_t, 3>;
+  auto bits = [](float x, float y, float z) {
+    const float p[3] = {x, y, z};
+    Bits out;
+    std::memcpy(out.data(), p, sizeof out);
+    return out;
+  };
+  auto sortedUnique = [](std::vector<Bits> v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    // Corners drawn from a small pool, so that most repeat; a few coordinates are -0.
+    std::vector<std::array<float, 3>> pool(random.integer(3, 60));
+    for (auto& corner : pool) {
+      for (float& c : corner) c = random.unit() < 0.1 ? -0.0f : static_cast<float>(random.unit());
+    }
+    std::vector<std::array<float, 9>> triangles(random.integer(1, 400));
+    std::vector<Bits> written;    // as stored
+    std::vector<Bits> as_values;  // -0 read as +0
+    for (auto& triangle : triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const auto& c = pool[random.integer(0, static_cast<int>(pool.size()) - 1)];
+        std::copy(c.begin(), c.end(), triangle.begin() + 3 * k);
+        written.push_back(bits(c[0], c[1], c[2]));
+        as_values.push_back(bits(c[0] + 0.0f, c[1] + 0.0f, c[2] + 0.0f));
+      }
+    }
+
+    const LoadedMesh mesh = loadMesh(write("r.stl", binaryStl(triangles)));
+    ASSERT_EQ(mesh.parts.size(), 1u);
+    EXPECT_EQ(mesh.triangles(), triangles.size());
+    const std::vector<Vec3> loaded = mesh.vertices();
+    EXPECT_EQ(loaded.size(), sortedUnique(written).size()) << "trial " << trial;
+    std::vector<Bits> got;
+    for (const Vec3& p : loaded) {
+      got.push_back(
+          bits(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    }
+    EXPECT_EQ(sortedUnique(got), sortedUnique(as_values)) << "trial " << trial;
+    if (sortedUnique(as_values).size() > 1) {  // a single point is refused as degenerate
+      EXPECT_EQ(prepareBody(loaded, "r").vertices.size(), sortedUnique(as_values).size());
+    }
+  }
+}
+
 // A Collada file in centimetres, Z up, with nested node transforms and two instances.
 std::string collada(const char* up_axis) {
   return std::string(

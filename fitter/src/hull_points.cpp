@@ -32,8 +32,7 @@ BodyPoints prepareBody(std::span<const Vec3> vertices, const std::string& source
   BodyPoints body;
   body.vertices = sortedUnique({vertices.begin(), vertices.end()});
   if (body.vertices.size() == 1) {
-    throw InputError(source + ": the mesh is degenerate (all " + std::to_string(vertices.size()) +
-                     " vertices are the same point)");
+    throw InputError(source + ": the mesh is degenerate (all its vertices are one point)");
   }
   ConvexHull hull = convexHull(body.vertices);
   body.dimension = hull.dimension;

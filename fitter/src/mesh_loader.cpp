@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/child_process.hpp"
@@ -109,6 +110,53 @@ struct PendingNode {
   std::size_t depth;
 };
 
+/// The distinct positions among a mesh's vertices. A binary STL (and assimp's OBJ reader) repeats
+/// each corner once per triangle, 6 times on a closed surface, and each copy cost a transform, 24
+/// bytes of the child's answer and a place in prepareBody's sort. Measured on an STL of 978,600
+/// triangles (2,935,800 vertices, 490,000 distinct): loadMesh took 2.4 to 2.8 s with the copies
+/// and 1.3 to 1.6 s without. Positions are compared by their bits, so -0 and +0 stay apart
+/// (prepareBody merges them). Open addressing with linear probing over a table at most half full,
+/// sized once for the mesh (4 bytes a slot: assimp counts vertices in `unsigned`).
+class DistinctPositions {
+ public:
+  explicit DistinctPositions(std::size_t vertices) {
+    std::size_t size = 16;
+    while (size < 2 * vertices) size *= 2;
+    slots_.assign(size, kEmpty);
+  }
+
+  /// True the first time a position is seen.
+  bool insert(const aiVector3D& v) {
+    Key key{};
+    std::memcpy(key.data(), &v.x, sizeof v.x);
+    std::memcpy(key.data() + 1, &v.y, sizeof v.y);
+    std::memcpy(key.data() + 2, &v.z, sizeof v.z);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = hash(key) & mask;; slot = (slot + 1) & mask) {
+      if (slots_[slot] == kEmpty) {
+        slots_[slot] = static_cast<std::uint32_t>(keys_.size());
+        keys_.push_back(key);
+        return true;
+      }
+      if (keys_[slots_[slot]] == key) return false;
+    }
+  }
+
+ private:
+  using Key = std::array<std::uint64_t, 3>;  // wide enough for ai_real = double
+  static constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
+
+  static std::size_t hash(const Key& key) {
+    std::uint64_t h = key[0] * 0x9E3779B97F4A7C15ull ^ key[1] * 0xC2B2AE3D27D4EB4Full ^
+                      key[2] * 0x165667B19E3779F9ull;
+    h ^= h >> 29;  // products mix low bits only upward; the shifts bring them down to the index
+    return static_cast<std::size_t>(h * 0xBF58476D1CE4E5B9ull ^ (h >> 32));
+  }
+
+  std::vector<std::uint32_t> slots_;  ///< indices into keys_, or kEmpty
+  std::vector<Key> keys_;
+};
+
 void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& at,
                  const std::string& source, LoadedMesh& out) {
   if (mesh_index >= scene.mNumMeshes || scene.mMeshes[mesh_index] == nullptr) {
@@ -121,6 +169,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
   const Eigen::Matrix3d linear = at.transform.topLeftCorner<3, 3>();
   const Vec3 offset = at.transform.topRightCorner<3, 1>();
   std::vector<char> used(mesh.mNumVertices, 0);
+  DistinctPositions distinct(mesh.mNumVertices);
   for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
     const aiFace& face = mesh.mFaces[f];
     if (face.mNumIndices == 1) {
@@ -141,6 +190,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
       if (used[index]) continue;
       used[index] = 1;
       const aiVector3D& v = mesh.mVertices[index];
+      if (!distinct.insert(v)) continue;
       const Vec3 p = linear * Vec3(v.x, v.y, v.z) + offset;
       if (!p.allFinite()) {
         throw InputError(source + ": vertex " + std::to_string(index) + " of mesh '" + part.mesh +

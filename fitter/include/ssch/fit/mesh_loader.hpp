@@ -50,8 +50,9 @@ struct LoadOptions {
 struct MeshPart {
   std::string node;  ///< path of node names from the root, "/"-separated
   std::string mesh;  ///< the aiMesh's name (may be empty)
-  /// Vertices used by the instance's triangles, in the file's root frame, in first-use order;
-  /// a vertex shared by several triangles appears once per aiMesh vertex, duplicates are possible.
+  /// The distinct positions of the vertices the instance's triangles use, in the file's root
+  /// frame, in first-use order. Positions equal in the file's numbers appear once (an STL repeats
+  /// a corner per triangle); -0 and +0 count as distinct here, prepareBody merges them.
   std::vector<Vec3> vertices;
   std::size_t triangles = 0;
 };
