@@ -38,6 +38,7 @@ add_library(ssch_fit
   src/validation.cpp
   src/canonical_frame.cpp
   src/fit_cost.cpp
+  src/fit_bodies.cpp
   src/fitter.cpp
   src/mesh_split.cpp
   src/primitive_mesh.cpp

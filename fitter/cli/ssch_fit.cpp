@@ -19,7 +19,6 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,8 +32,8 @@
 
 #include "cli_support.hpp"
 #include "ssch/file_extension.hpp"
+#include "ssch/fit/fit_bodies.hpp"
 #include "ssch/fit/fit_config.hpp"
-#include "ssch/fit/fit_cost.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/ignore_pairs.hpp"
 #include "ssch/fit/mesh_loader.hpp"
@@ -280,7 +279,6 @@ int run(const Settings& settings) {
   const std::size_t count = plan.bodies.size();
   // An NLopt run that stops evaluating is stuck for good (stall_guard.hpp): say so and end, as
   // the run cannot be stopped. Nothing has been written yet.
-  std::atomic<std::size_t> fitting{0};
   std::optional<fit::StallGuard> guard;
   if (settings.fit.optimizer != fit::Optimizer::kSlp) {
     guard.emplace(kQuietCpuSeconds, [&](const std::string& run, double quiet) {
@@ -288,35 +286,33 @@ int run(const Settings& settings) {
       char seconds[32];
       std::snprintf(seconds, sizeof seconds, "%.0f", quiet);
       std::cerr << cli::errorLine(
-          "ssch-fit", "body '" + plan.bodies[fitting.load()].name + "': " + run +
-                          " made no progress for " + seconds +
+          "ssch-fit", run + " made no progress for " + seconds +
                           " s of CPU: NLopt is stuck (its COBYLA can loop forever, NLopt "
                           "issue #370); nothing was written; --optimizer slp does not use NLopt");
       std::_Exit(1);
     });
   }
-  std::vector<fit::FitOptions> body_options(count, settings.fit);
+  std::vector<fit::BodyToFit> to_fit(count);
   for (std::size_t i = 0; i < count; ++i) {
-    body_options[i].nlopt.stall_guard = guard ? &*guard : nullptr;
-    if (auto it = config.points.find(plan.bodies[i].name); it != config.points.end()) {
-      fit::applyPointsSpec(it->second, body_options[i]);  // checked when the config was read
+    const fit::BodyInput& input = plan.bodies[i];
+    to_fit[i].points = &plan.points[i];
+    to_fit[i].source = input.source;
+    to_fit[i].options = settings.fit;
+    to_fit[i].options.nlopt.stall_guard = guard ? &*guard : nullptr;
+    to_fit[i].options.nlopt.watch_label = "body '" + input.name + "'";
+    if (auto it = config.points.find(input.name); it != config.points.end()) {
+      fit::applyPointsSpec(it->second, to_fit[i].options);  // checked when the config was read
     }
   }
-  // Each body's share of the bar is its expected time (fit_cost.hpp), so that the ETA holds when
-  // a few large bodies take most of it.
-  std::vector<double> expected;
+  // Several bodies are fitted at once (fit_bodies.hpp); each has the share of the bar of its
+  // expected time (fit_cost.hpp), so that the ETA holds when a few large bodies take most of it.
+  const std::string of_all = "/" + std::to_string(count) + " bodies fitted";
+  std::vector<fit::FittedBody> results =
+      fit::fitBodies(to_fit, settings.fit.threads, [&](double fraction, std::size_t done) {
+        bar.update(fraction, std::to_string(done) + of_all);
+      });
   for (std::size_t i = 0; i < count; ++i) {
-    expected.push_back(fit::expectedFitSeconds(plan.points[i].hull.size(), body_options[i]));
-  }
-  const fit::ProgressShares shares(expected);
-  for (std::size_t i = 0; i < count; ++i) {
-    fitting = i;
-    const fit::BodyInput& input = plan.bodies[i];
-    const std::string label =
-        "body " + std::to_string(i + 1) + "/" + std::to_string(count) + " " + input.name;
-    auto progress = [&](double fraction) { bar.update(shares.at(i, fraction), label); };
-    bodies.push_back(
-        {input.name, fit::fitBody(plan.points[i], input.source, body_options[i], progress)});
+    bodies.push_back({plan.bodies[i].name, std::move(results[i])});
   }
   bar.finish();
 

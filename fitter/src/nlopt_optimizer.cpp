@@ -110,7 +110,9 @@ LocalResult optimizeNlopt(const FitObjective& objective, std::vector<Vec3> start
     return result;
   }
 
-  StallGuard::Run watch(options.stall_guard, nloptName(options.algorithm));
+  const std::string name = nloptName(options.algorithm);
+  StallGuard::Run watch(options.stall_guard,
+                        options.watch_label.empty() ? name : options.watch_label + ": " + name);
   Scaled s{objective,
            Vec3::Zero(),
            objective.scale() > 0.0 ? objective.scale() : 1.0,

@@ -33,6 +33,9 @@ struct NloptOptions {
   /// Watches each run, which beats at every evaluation (COBYLA can loop forever without one,
   /// stall_guard.hpp); null: not watched.
   StallGuard* stall_guard = nullptr;
+  /// What the guard's report calls a run: this, ": " and the algorithm's name (nloptName), or
+  /// the name alone if empty. ssch-fit puts the body here, as several bodies run at once.
+  std::string watch_label;
 };
 
 /// "nlopt-slsqp", "nlopt-mma", "nlopt-cobyla".
