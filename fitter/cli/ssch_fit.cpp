@@ -117,14 +117,15 @@ bool isUrdf(const std::string& file) {
   return lowerExtension(file) == ".urdf";
 }
 
-void printSummary(const std::vector<fit::NamedBody>& bodies) {
+/// The table of the fitted bodies. `seconds` is the fits' elapsed time: bodies are fitted several
+/// at a time, so their own times (a body's row) add up to more.
+void printSummary(const std::vector<fit::NamedBody>& bodies, double seconds) {
   int width = 5;
   for (const fit::NamedBody& entry : bodies)
     width = std::max(width, static_cast<int>(entry.name.size()));
   std::printf("%-*s %9s %9s %3s %10s %12s %9s %8s\n", width, "body", "vertices", "hull", "n",
               "r[m]", "volume[dm3]", "vol/hull", "seconds");
   double volume = 0.0;
-  double seconds = 0.0;
   for (const fit::NamedBody& entry : bodies) {
     const fit::FitStats& s = entry.body.stats;
     char ratio[32] = "-";
@@ -132,7 +133,6 @@ void printSummary(const std::vector<fit::NamedBody>& bodies) {
     std::printf("%-*s %9zu %9zu %3d %10.6f %12.6f %9s %8.2f\n", width, entry.name.c_str(),
                 s.vertices, s.hull_vertices, s.points, s.radius, 1e3 * s.volume, ratio, s.seconds);
     volume += s.volume;
-    seconds += s.seconds;
   }
   std::printf("%-*s %9s %9s %3s %10s %12.6f %9s %8.2f\n", width, "total", "", "", "", "",
               1e3 * volume, "", seconds);
@@ -307,10 +307,13 @@ int run(const Settings& settings) {
   // Several bodies are fitted at once (fit_bodies.hpp); each has the share of the bar of its
   // expected time (fit_cost.hpp), so that the ETA holds when a few large bodies take most of it.
   const std::string of_all = "/" + std::to_string(count) + " bodies fitted";
+  const auto fit_start = std::chrono::steady_clock::now();
   std::vector<fit::FittedBody> results =
       fit::fitBodies(to_fit, settings.fit.threads, [&](double fraction, std::size_t done) {
         bar.update(fraction, std::to_string(done) + of_all);
       });
+  const double fit_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
   for (std::size_t i = 0; i < count; ++i) {
     bodies.push_back({plan.bodies[i].name, std::move(results[i])});
   }
@@ -334,7 +337,7 @@ int run(const Settings& settings) {
   }
   writeModel(model, settings.output);
   if (!settings.quiet) {
-    printSummary(bodies);
+    printSummary(bodies, fit_seconds);
     std::printf("wrote %s (%zu bodies", settings.output.c_str(), bodies.size());
     if (plan.robot) {
       std::size_t adjacent = 0;
