@@ -6,6 +6,8 @@
 #include <mutex>
 #include <numeric>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "ssch/fit/fit_cost.hpp"
 

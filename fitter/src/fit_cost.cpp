@@ -9,7 +9,8 @@ namespace {
 /// The law's constants: least squares of log(CPU s) over the 669 (link, n) fits with more hull
 /// corners than n in the CSV of `scripts/bench-fit --threads 1 --points 1 2 3 4 5 6 7 8
 /// --restarts 1000` on c1bde15 (docs/fit-benchmark.md), the exponents on a grid of 0.05 (hull)
-/// and 0.25 (n). Log residual sd 0.31 (0.23 to 0.38 per n, mean within 0.14 of 0 at every n).
+/// and 0.25 (n), the factor rounded. Log residuals: root mean square 0.31, 0.23 to 0.40 per n,
+/// with means of -0.13 to 0.15 per n.
 constexpr double kSecondsPerUnit = 0.0012;
 constexpr double kHullExponent = 0.7;
 
