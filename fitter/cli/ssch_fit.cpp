@@ -306,12 +306,14 @@ int run(const Settings& settings) {
   }
   // Several bodies are fitted at once (fit_bodies.hpp); each has the share of the bar of its
   // expected time (fit_cost.hpp), so that the ETA holds when a few large bodies take most of it.
-  const std::string of_all = "/" + std::to_string(count) + " bodies fitted";
+  std::vector<std::string> labels;  // [done]; made once, as a fit reports thousands of times
+  for (std::size_t done = 0; done <= count; ++done) {
+    labels.push_back(std::to_string(done) + "/" + std::to_string(count) + " bodies fitted");
+  }
   const auto fit_start = std::chrono::steady_clock::now();
-  std::vector<fit::FittedBody> results =
-      fit::fitBodies(to_fit, settings.fit.threads, [&](double fraction, std::size_t done) {
-        bar.update(fraction, std::to_string(done) + of_all);
-      });
+  std::vector<fit::FittedBody> results = fit::fitBodies(
+      to_fit, settings.fit.threads,
+      [&](double fraction, std::size_t done) { bar.update(fraction, labels[done]); });
   const double fit_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
   for (std::size_t i = 0; i < count; ++i) {

@@ -51,8 +51,7 @@ class ProgressSum {
 
 std::vector<FittedBody> fitBodies(std::span<const BodyToFit> bodies, int threads,
                                   const BodiesProgress& progress) {
-  const int total_threads =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int total_threads = resolvedThreads(threads);
   const std::size_t count = bodies.size();
   const int workers = static_cast<int>(std::min<std::size_t>(total_threads, count));
   const int inner_threads = workers > 0 ? std::max(1, total_threads / workers) : 1;

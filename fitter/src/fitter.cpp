@@ -69,8 +69,7 @@ LocalResult optimizeLocally(const FitObjective& objective, const std::vector<Vec
 }
 
 int threadCount(const FitOptions& options) {
-  return options.threads > 0 ? options.threads
-                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return resolvedThreads(options.threads);
 }
 
 /// A local optimization from every start, on up to `threads` threads. Each run is deterministic
@@ -453,6 +452,11 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
 }
 
 }  // namespace
+
+int resolvedThreads(int threads) {
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 void applyPointsSpec(const std::string& spec, FitOptions& options) {
   auto number = [&](const std::string& text, auto parse) {

@@ -125,6 +125,10 @@ struct FittedBody {
 /// Progress of the body in [0, 1]; called from the fitting threads, never concurrently.
 using FitProgress = std::function<void(double fraction)>;
 
+/// The thread count that FitOptions::threads (or fitBodies' `threads`) stands for: itself if > 0,
+/// else all hardware threads (at least 1).
+int resolvedThreads(int threads);
+
 /// Sets options.points, or points_auto and points_tolerance, from "N", "auto" or "auto:TOL"
 /// (TOL a fraction in [0, 1], e.g. 0.05). Throws std::invalid_argument with a one-line message.
 void applyPointsSpec(const std::string& spec, FitOptions& options);
