@@ -39,6 +39,7 @@ add_library(ssch_fit
   src/canonical_frame.cpp
   src/fit_cost.cpp
   src/fit_bodies.cpp
+  src/heap_memory.cpp
   src/fitter.cpp
   src/mesh_split.cpp
   src/primitive_mesh.cpp

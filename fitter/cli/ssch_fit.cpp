@@ -35,6 +35,7 @@
 #include "ssch/fit/fit_bodies.hpp"
 #include "ssch/fit/fit_config.hpp"
 #include "ssch/fit/fitter.hpp"
+#include "ssch/fit/heap_memory.hpp"
 #include "ssch/fit/ignore_pairs.hpp"
 #include "ssch/fit/mesh_loader.hpp"
 #include "ssch/fit/mesh_split.hpp"
@@ -357,6 +358,7 @@ int run(const Settings& settings) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fit::retainFreedMemory();  // before any fit: lp_solve's churn (heap_memory.hpp)
   CLI::App app{"ssch-fit: fit sphere swept convex hulls to meshes (paper Sec. V-B)"};
   Settings s;
   app.add_option("inputs", s.inputs, "mesh files (any format assimp reads), or one robot .urdf")

@@ -24,6 +24,7 @@
 
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/child_process.hpp"
+#include "ssch/fit/heap_memory.hpp"
 #include "ssch/fit/mesh_answer.hpp"
 #include "ssch/input_file.hpp"
 
@@ -293,7 +294,16 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
 }
 
 /// What the child answers: 'M' and the mesh, or 'E' and the error line.
+/// The stream cache of assimp 5.2's OBJ reader: IOStreamBuffer's default of 4096 x 4096 chars,
+/// which it allocates and writes twice for every file, however small.
+constexpr std::size_t kObjStreamCacheBytes = std::size_t{4096} * 4096;
+
+/// Runs in the child (runInChild).
 std::string readAndEncode(const std::string& source, const LoadOptions& options) {
+  // The OBJ stream cache's 4,096 fresh pages took about 40 ms per file on the benchmark VM:
+  // panda's ten OBJ links spent half of their 0.8 s of loading in those faults. The child's heap
+  // is its own and dies with it, so it may prefault it (heap_memory.hpp).
+  if (lowerExtension(source) == ".obj") prefaultHeap(kObjStreamCacheBytes);
   try {
     return encodeMeshAnswer(readMesh(source, options));
   } catch (const InputError& e) {

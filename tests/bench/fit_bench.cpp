@@ -32,6 +32,7 @@
 #include "oracle/capsule.hpp"
 #include "ssch/atomic_file.hpp"
 #include "ssch/fit/fitter.hpp"
+#include "ssch/fit/heap_memory.hpp"
 
 namespace {
 
@@ -117,6 +118,7 @@ std::vector<Row> baselines(const BenchBody& body, int capsule_starts) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fit::retainFreedMemory();  // as ssch-fit does (heap_memory.hpp)
   CLI::App app{
       "fit_bench: the fitter on every link of the real robots against the convex hull, CGAL's "
       "minimum sphere and optimal box, the PCA capsule and the optimal capsule (issue 4, Sec. "

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bench/bench_main.hpp"
+#include "ssch/fit/heap_memory.hpp"
 #include "ssch/fit/step_lp.hpp"
 #include "support/step_problem.hpp"
 #include "test_random.hpp"
@@ -58,6 +59,7 @@ std::string caseName(const char* kind, int n, int corners) {
 }  // namespace
 
 void registerAll() {
+  fit::retainFreedMemory();  // as ssch-fit does (heap_memory.hpp)
   const fit::StepLpOptions whole{std::numeric_limits<std::size_t>::max(), 1};
   for (int n : {4, 8}) {
     for (int corners : {2562, 10000, 45000}) {
