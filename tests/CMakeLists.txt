@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(ssch_oracle STATIC oracle/exact_distance.cpp oracle/brute_force_distance.cpp oracle/exact_certificate.cpp
-                               oracle/capsule.cpp)
+                               oracle/capsule.cpp oracle/exact_linear_program.cpp)
 target_include_directories(ssch_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(NLopt REQUIRED)
 target_link_libraries(ssch_oracle PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL NLopt::nlopt ssch_warnings)

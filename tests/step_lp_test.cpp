@@ -1,6 +1,7 @@
-// Tests of the SLP's step LP (step_lp.hpp): solved by constraint generation, it reaches the
-// optimum of the LP solved with every row at once, and its solution satisfies every row. The
-// problems are those of tests/support/step_problem.hpp: a smooth body of many hull corners.
+// Tests of the SLP's step LP (step_lp.hpp): its optimum is the exact optimum of the LP (CGAL's
+// exact LP solver), solved by constraint generation it reaches the optimum of the LP solved with
+// every row at once, and its solution satisfies every row. The problems are those of
+// tests/support/step_problem.hpp: a smooth body of many hull corners.
 #include "ssch/fit/step_lp.hpp"
 
 #include <gtest/gtest.h>
@@ -9,8 +10,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
+#include "oracle/exact_linear_program.hpp"
 #include "support/step_problem.hpp"
 #include "test_random.hpp"
 
@@ -46,6 +50,55 @@ double largestViolation(const StepProblem& problem, const std::vector<double>& y
   return worst;
 }
 
+/// The largest value the objective can take in the step box: the scale of its rounding.
+double objectiveSize(const StepProblem& problem) {
+  double sum = problem.cost.radius * kRadiusReach;
+  for (const Vec3& g : problem.cost.points) sum += g.lpNorm<1>();
+  return sum;
+}
+
+/// The whole LP that solveStepLp solves (step_lp.hpp), as the oracle takes it.
+oracle::LinearProgram wholeLp(const StepProblem& problem) {
+  const std::size_t columns = 3 * problem.cost.points.size() + 1;
+  oracle::LinearProgram lp;
+  for (const Vec3& g : problem.cost.points) lp.cost.insert(lp.cost.end(), {g.x(), g.y(), g.z()});
+  lp.cost.push_back(problem.cost.radius);
+  for (const Linearised& row : problem.rows) {
+    std::vector<double> dense(columns, 0.0);
+    for (std::size_t k = 0; k < row.index.size(); ++k) {
+      for (int axis = 0; axis < 3; ++axis) dense[3 * row.index[k] + axis] = row.gradient[k][axis];
+    }
+    dense.back() = -1.0;
+    lp.rows.push_back(std::move(dense));
+    lp.bounds.push_back((problem.r - row.distance) / problem.s);
+  }
+  lp.lower.assign(columns, -1.0);
+  lp.upper.assign(columns, 1.0);
+  lp.lower.back() = std::max(-problem.r / problem.s, -kRadiusReach);
+  lp.upper.back() = kRadiusReach;
+  return lp;
+}
+
+TEST(StepLp, TheOptimumIsTheExactOne) {
+  Random random(20261218);
+  int large = 0;  // problems with more rows than the default working set
+  for (int instance = 0; instance < 16; ++instance) {
+    const int n = instance % 2 == 0 ? 4 : 8;
+    const double s = (instance % 4 < 2 ? 0.002 : 0.02) * 0.45;  // the scale is about 0.45 m
+    const StepProblem problem = stepProblem(random, 8000, n, s);
+    large += problem.rows.size() > StepLpOptions{}.working_rows ? 1 : 0;
+    const std::optional<double> exact = oracle::exactMinimum(wholeLp(problem));
+    ASSERT_TRUE(exact) << "instance " << instance;
+    const auto y = solveStepLp(problem.cost, problem.rows, problem.r, problem.s);
+    ASSERT_TRUE(y) << "instance " << instance;
+    EXPECT_LE(largestViolation(problem, *y), 1e-8) << "instance " << instance;
+    // Measured: within 1.7e-13 of the objective's size; lp_solve's own tolerances allow more.
+    EXPECT_NEAR(objective(problem, *y), *exact, 1e-10 * objectiveSize(problem))
+        << "instance " << instance << " (" << problem.rows.size() << " rows)";
+  }
+  EXPECT_GE(large, 4);  // the generation's rounds are checked too
+}
+
 TEST(StepLp, GenerationReachesTheOptimumOfTheWholeLp) {
   Random random(20261217);
   const StepLpOptions whole{std::numeric_limits<std::size_t>::max(), 1};
@@ -60,11 +113,7 @@ TEST(StepLp, GenerationReachesTheOptimumOfTheWholeLp) {
     const auto reference = solveStepLp(problem.cost, problem.rows, problem.r, problem.s, whole);
     ASSERT_TRUE(reference) << "instance " << instance;
     const double best = objective(problem, *reference);
-    const double size = problem.cost.radius * kRadiusReach + [&] {
-      double sum = 0.0;
-      for (const Vec3& g : problem.cost.points) sum += g.lpNorm<1>();
-      return sum;
-    }();
+    const double size = objectiveSize(problem);
     for (const StepLpOptions& options : generated) {
       const auto y = solveStepLp(problem.cost, problem.rows, problem.r, problem.s, options);
       ASSERT_TRUE(y) << "instance " << instance << ", working rows " << options.working_rows;
