@@ -46,9 +46,16 @@ bool prefaultHeap(std::size_t bytes) {
   const std::uintptr_t end = (start + block_bytes) & ~(page - 1);
   void* span = reinterpret_cast<void*>(begin);
   // Both are advice: a kernel without transparent huge pages, or older than 5.14, refuses one
-  // with EINVAL, and the pages then fault as usual.
-  const bool huge = madvise(span, end - begin, MADV_HUGEPAGE) == 0;
-  const bool populated = madvise(span, end - begin, MADV_POPULATE_WRITE) == 0;
+  // with EINVAL (and older C library headers lack MADV_POPULATE_WRITE); the pages then fault as
+  // usual.
+  bool huge = false;
+  bool populated = false;
+#ifdef MADV_HUGEPAGE
+  huge = madvise(span, end - begin, MADV_HUGEPAGE) == 0;
+#endif
+#ifdef MADV_POPULATE_WRITE
+  populated = madvise(span, end - begin, MADV_POPULATE_WRITE) == 0;
+#endif
   std::free(block);
   return huge || populated;
 #else

@@ -4,7 +4,7 @@
 // inside its own child process (mesh_loader.hpp), which dies after one file.
 //
 // Both fix the same cost: a fresh 4 KiB page takes a fault when first written, about 10 us each
-// on the 2-vCPU VM of the benchmarks (README, "Performance").
+// on the 2-vCPU VM of the benchmarks (README, "Using ssch-fit on meshes", has the measurements).
 #pragma once
 
 #include <cstddef>
