@@ -293,12 +293,12 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   return out;
 }
 
-/// What the child answers: 'M' and the mesh, or 'E' and the error line.
 /// The stream cache of assimp 5.2's OBJ reader: IOStreamBuffer's default of 4096 x 4096 chars,
 /// which it allocates and writes twice for every file, however small.
 constexpr std::size_t kObjStreamCacheBytes = std::size_t{4096} * 4096;
 
-/// Runs in the child (runInChild).
+/// What the child answers (it runs in the child, runInChild): 'M' and the mesh, or 'E' and the
+/// error line.
 std::string readAndEncode(const std::string& source, const LoadOptions& options) {
   // The OBJ stream cache's 4,096 fresh pages took about 40 ms per file on the benchmark VM:
   // panda's ten OBJ links spent half of their 0.8 s of loading in those faults. The child's heap
