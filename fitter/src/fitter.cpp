@@ -68,10 +68,6 @@ LocalResult optimizeLocally(const FitObjective& objective, const std::vector<Vec
   return optimizeNlopt(objective, start, nlopt);
 }
 
-int threadCount(const FitOptions& options) {
-  return resolvedThreads(options.threads);
-}
-
 /// A local optimization from every start, on up to `threads` threads. Each run is deterministic
 /// and the results are in start order, so what a caller picks from them does not depend on the
 /// threads. A result never has a larger volume than its start (the optimizers only descend; this
@@ -169,7 +165,7 @@ Refined refineSearch(const FitObjective& objective, const FitOptions& options,
       starts[k].volume = objective.volume(points[k], starts[k].radius);
     }
     std::vector<LocalResult> results =
-        optimizeStarts(objective, starts, options, threadCount(options),
+        optimizeStarts(objective, starts, options, resolvedThreads(options.threads),
                        [&](double f) { report((rounds_done + f) / options.refine_rounds); });
     ++rounds_done;
     return results;
@@ -183,7 +179,7 @@ Search searchPoints(const FitObjective& objective, const FitOptions& options, in
   // work again for the contracted ones), then the local optimizations.
   constexpr double kPicksShare = 0.4;
   const double random_share = options.contracted_starts ? kPicksShare / 2 : kPicksShare;
-  const int threads = threadCount(options);
+  const int threads = resolvedThreads(options.threads);
   const int restarts = std::max(options.restarts, 1);
   const int blocks = (restarts + kRestartBlock - 1) / kRestartBlock;
   std::vector<InitialGuess> shared;

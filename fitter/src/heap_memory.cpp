@@ -26,7 +26,7 @@ bool retainFreedMemory() {
 
 bool prefaultHeap(std::size_t bytes) {
 #if defined(__GLIBC__)
-  if (childUnderSanitizer() || !retainFreedMemory()) return false;
+  if (!retainFreedMemory()) return false;  // also false under a sanitizer
   // 2 MiB more than asked, so that a huge-page-aligned span still covers `bytes` after the block's
   // unaligned start.
   constexpr std::size_t kHugePage = std::size_t{2} << 20;
