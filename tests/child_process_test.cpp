@@ -1,9 +1,11 @@
-// Tests of runInChild (child_process.hpp): the answer's bytes come back whole; a child that
-// aborts, loops, blocks on a lock, throws, allocates past its budget or answers past its limit is
-// reported, never the caller's end; and the child's stderr is silenced.
+// Tests of runInChild and runInChildren (child_process.hpp): the answer's bytes come back whole; a
+// child that aborts, loops, blocks on a lock, throws, allocates past its budget or answers past its
+// limit is reported, never the caller's end; the child's stderr is silenced; and runInChildren's
+// children run side by side, never more than asked, with each outcome in its task's place.
 #include "ssch/fit/child_process.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -171,6 +173,98 @@ TEST(ChildProcess, TheChildsStderrIsSilencedOutsideTheSanitizers) {
   close(capture[0]);
   EXPECT_EQ(outcome.answer, "done");
   EXPECT_EQ(got, 0) << "the child wrote to the caller's stderr";
+}
+
+TEST(ChildProcess, ManyChildrenEachEndTheirOwnWayInTheirTasksPlace) {
+  ChildBudget looping;
+  looping.cpu_seconds = 0.1;
+  ChildBudget long_answer;
+  long_answer.answer_bytes = 1000;
+  const std::string big(3 << 20, 'b');  // larger than a pipe's buffer: read in many rounds
+  std::vector<ChildTask> tasks = {
+      {[] { return std::string("first"); }, {}},
+      {[]() -> std::string { std::abort(); }, {}},
+      {[]() -> std::string {
+         volatile unsigned long turns = 0;
+         for (;;) turns = turns + 1;
+       },
+       looping},
+      {[&] { return big; }, {}},
+      {[]() -> std::string { throw std::runtime_error("escaped"); }, {}},
+      {[] { return std::string(2000, 'x'); }, long_answer},
+      {[] { return std::string("last"); }, {}},
+  };
+  for (int parallel : {1, 3, 16}) {
+    const std::vector<ChildOutcome> outcomes = runInChildren(tasks, parallel);
+    ASSERT_EQ(outcomes.size(), tasks.size());
+    EXPECT_EQ(outcomes[0].answer, "first");
+    EXPECT_EQ(outcomes[1].end, ChildOutcome::End::kSignal);
+    EXPECT_EQ(outcomes[1].signal, SIGABRT);
+    EXPECT_EQ(outcomes[2].end, ChildOutcome::End::kCpuBudget);
+    EXPECT_EQ(outcomes[3].answer, big);
+    EXPECT_EQ(outcomes[4].end, ChildOutcome::End::kExitCode);
+    EXPECT_EQ(outcomes[5].end, ChildOutcome::End::kAnswerTooLong);
+    EXPECT_TRUE(outcomes[5].answer.empty());
+    EXPECT_EQ(outcomes[6].answer, "last");
+  }
+  EXPECT_TRUE(runInChildren({}, 4).empty());
+}
+
+// Causal, not timed: the first child can only answer once the second has run, so with room for
+// two they run at the same time, and with room for one the first waits until its wall budget ends.
+TEST(ChildProcess, ChildrenRunSideBySideUpToTheParallelLimit) {
+  int relay[2];
+  ASSERT_EQ(pipe(relay), 0);
+  // The waiting child's wall budget: long enough never to end it when the two run side by side.
+  auto tasks = [&](double wait_seconds) {
+    ChildBudget waiting;
+    waiting.wall_seconds = wait_seconds;
+    return std::vector<ChildTask>{
+        {[&] {
+           char byte = 0;
+           return read(relay[0], &byte, 1) == 1 ? std::string(1, byte) : std::string("none");
+         },
+         waiting},
+        {[&] { return write(relay[1], "!", 1) == 1 ? std::string("sent") : std::string("not"); },
+         {}},
+    };
+  };
+  const std::vector<ChildOutcome> side_by_side = runInChildren(tasks(60.0), 2);
+  EXPECT_EQ(side_by_side[0].answer, "!");
+  EXPECT_EQ(side_by_side[1].answer, "sent");
+  const std::vector<ChildOutcome> one_at_a_time = runInChildren(tasks(0.3), 1);
+  EXPECT_EQ(one_at_a_time[0].end, ChildOutcome::End::kWallBudget);
+  EXPECT_EQ(one_at_a_time[1].answer, "sent");
+  close(relay[0]);
+  close(relay[1]);
+}
+
+TEST(ChildProcess, NoMoreChildrenLiveAtOnceThanAllowed) {
+  // Counters in memory that the children share with each other (fork keeps MAP_SHARED shared).
+  void* shared = mmap(nullptr, 2 * sizeof(std::atomic<int>), PROT_READ | PROT_WRITE,
+                      MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(shared, MAP_FAILED);
+  auto* alive = new (shared) std::atomic<int>(0);
+  auto* most = new (static_cast<std::atomic<int>*>(shared) + 1) std::atomic<int>(0);
+  ASSERT_TRUE(alive->is_lock_free());
+  auto work = [&] {
+    const int now = alive->fetch_add(1) + 1;
+    for (int seen = most->load(); seen < now && !most->compare_exchange_weak(seen, now);) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    alive->fetch_sub(1);
+    return std::string("done");
+  };
+  const std::vector<ChildTask> tasks(12, ChildTask{work, {}});
+  for (int parallel : {1, 3}) {
+    most->store(0);
+    for (const ChildOutcome& outcome : runInChildren(tasks, parallel)) {
+      EXPECT_EQ(outcome.answer, "done");
+    }
+    EXPECT_GE(most->load(), 1);
+    EXPECT_LE(most->load(), parallel);
+  }
+  munmap(shared, 2 * sizeof(std::atomic<int>));
 }
 
 }  // namespace

@@ -133,6 +133,26 @@ TEST_F(FitCli, AnOutputThatIsAnInputIsRefusedBeforeTheFit) {
   EXPECT_EQ(test::readBytes(mesh.string()), before);
 }
 
+// The meshes are read side by side, but of several bad ones the first on the command line is
+// reported: here what the reader finds, before the errors found before any reader starts.
+TEST_F(FitCli, OfSeveralBadMeshesTheFirstGivenIsReported) {
+  const fs::path good = ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj";
+  const fs::path broken = dir_ / "broken.off";  // a face index past the last vertex
+  std::ofstream(broken) << "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 9\n";
+  const fs::path empty = dir_ / "empty.stl";
+  std::ofstream(empty).flush();
+  const fs::path out = dir_ / "m.json";
+  for (const char* threads : {"1", "4"}) {
+    const test::ChildResult r =
+        run({good.string(), broken.string(), empty.string(), (dir_ / "missing.stl").string(),
+             "--threads", threads, "-o", out.string()});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "ssch-fit: " + broken.string() +
+                         ": broken geometry: OFF: Vertex index is out of range\n");
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 // The mesh files are named after the bodies, which are named after the input files: writing them
 // next to the inputs would replace the meshes with their fits.
 TEST_F(FitCli, MeshOutNeverWritesOverAnInputMesh) {

@@ -456,6 +456,58 @@ TEST_F(FitLoader, AReaderThatCrashesOrLoopsIsAnError) {
                      "assimp did not finish reading the file within 0.2 s of CPU", quick);
 }
 
+// loadMeshes reads side by side what loadMesh reads one by one: the oracle is loadMesh itself,
+// file by file, for meshes and for every kind of failure (checked before the fork, in the reader,
+// a crash, a loop).
+TEST_F(FitLoader, ManyFilesReadSideBySideAsOneByOne) {
+  std::string corrupted = tetra3mf();
+  corrupted[corrupted.find("x=\"1\"") + 3] = '2';
+  const std::vector<fs::path> files = {
+      write("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nl 1 2\n"),
+      dir_ / "missing.stl",
+      write("crc.3mf", corrupted),
+      write("b.stl", binaryStl({{0, 0, 0, 2, 0, 0, 0, 2, 0}, {0, 0, 0, 0, 0, 2, 2, 0, 0}})),
+      write("empty.ply", ""),
+      write("loop.ply",
+            "ply\nformat ascii 1.0\nelement vertex 4\n"
+            "propert5y flproperty float y\nproperty float z\nele"),
+      write("cube.off", kCubeOff),
+  };
+  LoadOptions options;
+  options.reader_cpu_seconds = 0.2;  // for the looping PLY
+  auto summary = [](const LoadedMesh& mesh) {
+    return std::to_string(mesh.vertices().size()) + " vertices, " +
+           std::to_string(mesh.triangles()) + " triangles, " + std::to_string(mesh.ignored_lines) +
+           " lines";
+  };
+  std::vector<std::string> expected;  // "vertices" or the error line, from loadMesh
+  for (const fs::path& file : files) {
+    try {
+      expected.push_back(summary(loadMesh(file, options)));
+    } catch (const InputError& e) {
+      expected.push_back(std::string("error: ") + e.what());
+    }
+  }
+  EXPECT_EQ(expected[0], "4 vertices, 2 triangles, 1 lines");
+  EXPECT_EQ(expected[6], "8 vertices, 12 triangles, 0 lines");
+  for (int parallel : {1, 3, 8}) {
+    options.parallel_reads = parallel;
+    const std::vector<MeshRead> reads = loadMeshes(files, options);
+    ASSERT_EQ(reads.size(), files.size());
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      std::string got;
+      try {
+        if (reads[i].error) std::rethrow_exception(reads[i].error);
+        got = summary(reads[i].mesh);
+        EXPECT_EQ(reads[i].mesh.vertices(), loadMesh(files[i], options).vertices());
+      } catch (const InputError& e) {
+        got = std::string("error: ") + e.what();
+      }
+      EXPECT_EQ(got, expected[i]) << files[i] << " with " << parallel << " at a time";
+    }
+  }
+}
+
 // A header may declare far more elements than its file holds: the reader's memory budget
 // (mesh_loader.cpp, limitMemory) stops it. Before it, this 44-byte file took 3.5 GB and 14 s.
 TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {

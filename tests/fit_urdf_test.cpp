@@ -482,6 +482,59 @@ TEST_F(FitUrdf, BadRobotsAreOneLineErrorsNamingFileAndPlace) {
                 "frame tree");
 }
 
+// The meshes are read side by side (LoadOptions::parallel_reads), but a robot's warnings and its
+// first error come in the URDF's order, as one read after another would give them: the error is
+// the second link's slow one, not the third link's, found before any reader starts.
+TEST_F(FitUrdf, MeshesReadSideBySideReportInTheOrderOfTheUrdf) {
+  const std::string lined = std::string(kTetra) + "l 1 2\n";
+  write("pkg/meshes/z_lined.obj", lined);  // names sort against the URDF order
+  write("pkg/meshes/a_lined.obj", lined);
+  // assimp 5.2's PLY reader loops forever on this (fit_loader_test): the slowest error.
+  write("pkg/meshes/loop.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\npropert5y flproperty float y\n"
+        "property float z\nele");
+  auto link = [](const std::string& name, const std::string& mesh) {
+    return "<link name=\"" + name + "\"><collision><geometry><mesh filename=\"package://toypkg/" +
+           "meshes/" + mesh + "\"/></geometry></collision></link>";
+  };
+  auto chain = [](const std::vector<std::string>& links) {
+    std::string joints;
+    for (std::size_t k = 1; k < links.size(); ++k) {
+      joints += "<joint name=\"j" + std::to_string(k) + "\" type=\"fixed\"><parent link=\"" +
+                links[k - 1] + "\"/><child link=\"" + links[k] + "\"/></joint>";
+    }
+    return joints;
+  };
+  const std::string good = "<robot name=\"r\">" + link("first", "z_lined.obj") +
+                           link("second", "a_lined.obj") + link("third", "z_lined.obj") +
+                           chain({"first", "second", "third"}) + "</robot>";
+  const std::string bad = "<robot name=\"r\">" + link("first", "z_lined.obj") +
+                          link("second", "loop.ply") + link("third", "missing.obj") +
+                          chain({"first", "second", "third"}) + "</robot>";
+  const fs::path good_file = write("good.urdf", good);
+  const fs::path bad_file = write("bad.urdf", bad);
+  const std::string meshes = (dir_ / "pkg/meshes/").string();
+  for (int parallel : {1, 4}) {
+    RobotOptions options;
+    options.load.parallel_reads = parallel;
+    options.load.reader_cpu_seconds = 0.2;
+    const RobotInput input = robotInput(loadUrdf(good_file, {{"toypkg", dir_ / "pkg"}}), options);
+    ASSERT_EQ(input.bodies.size(), 3u);
+    const std::vector<std::string> expected = {
+        good_file.string() + ": link 'first' collision 0: " + meshes +
+            "z_lined.obj: ignored 1 line (points and lines enclose no volume)",
+        good_file.string() + ": link 'second' collision 0: " + meshes +
+            "a_lined.obj: ignored 1 line (points and lines enclose no volume)"};
+    EXPECT_EQ(input.warnings, expected) << parallel << " at a time";
+    const std::string error = test::inputErrorOf([&] {
+      robotInput(loadUrdf(bad_file, {{"toypkg", dir_ / "pkg"}}), options);
+    });
+    EXPECT_EQ(error.rfind(bad_file.string() + ": link 'second' collision 0: mesh '", 0), 0u)
+        << error;
+    EXPECT_NE(error.find("loop.ply: assimp did not finish reading"), std::string::npos) << error;
+  }
+}
+
 // An axis is a direction: "1e200 0 0" is the x axis, though its norm overflows.
 TEST_F(FitUrdf, AxesOfAnyFiniteLengthAreTheirDirection) {
   for (const std::string axis : {"1e200 0 0", "1e-8 1e-8 0", "3 4 0"}) {

@@ -160,6 +160,14 @@ fit::SplitMode splitMode(const Settings& settings, bool urdf) {
   return mode;
 }
 
+/// The mesh files are read as many at a time as there are fitting threads.
+fit::LoadOptions loadOptions(const Settings& settings) {
+  fit::LoadOptions load;
+  load.collada_up_axis = settings.collada_up_axis;
+  load.parallel_reads = fit::resolvedThreads(settings.fit.threads);
+  return load;
+}
+
 Plan robotPlan(const Settings& settings, const fit::FitConfig& config) {
   fit::PackagePaths packages;
   for (const std::string& entry : settings.package_paths) {
@@ -171,7 +179,7 @@ Plan robotPlan(const Settings& settings, const fit::FitConfig& config) {
   fit::RobotOptions options;
   options.split = splitMode(settings, true);
   options.use_visual = settings.use_visual;
-  options.load.collada_up_axis = settings.collada_up_axis;
+  options.load = loadOptions(settings);
   options.acceleration = settings.acceleration;
   options.deceleration = settings.deceleration;
   Plan plan;
@@ -199,15 +207,17 @@ Plan robotPlan(const Settings& settings, const fit::FitConfig& config) {
 }
 
 Plan meshPlan(const Settings& settings, const fit::FitConfig& config) {
-  fit::LoadOptions load;
-  load.collada_up_axis = settings.collada_up_axis;
+  const std::vector<std::filesystem::path> files(settings.inputs.begin(), settings.inputs.end());
+  std::vector<fit::MeshRead> reads = fit::loadMeshes(files, loadOptions(settings));
   const fit::SplitMode mode = splitMode(settings, false);
   Plan plan;
   const std::string stem = std::filesystem::path(settings.output).stem().string();
   plan.name = stem.empty() ? "model" : fit::utf8Name(stem, settings.output, plan.warnings);
   std::set<std::string> names;
-  for (const std::string& file : settings.inputs) {
-    const fit::LoadedMesh mesh = fit::loadMesh(file, load);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string& file = settings.inputs[i];
+    if (reads[i].error) std::rethrow_exception(reads[i].error);  // the first bad file in order
+    const fit::LoadedMesh& mesh = reads[i].mesh;
     if (std::string warning = fit::ignoredPrimitivesWarning(mesh); !warning.empty()) {
       plan.warnings.push_back(std::move(warning));
     }

@@ -13,7 +13,10 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 // AddressSanitizer and ThreadSanitizer map terabytes of shadow memory, and their allocators die
 // rather than throw std::bad_alloc when mmap fails (GCC defines __SANITIZE_*, Clang has_feature).
@@ -70,34 +73,6 @@ void writeAll(int fd, const std::string& bytes) {
   }
 }
 
-enum class ReadEnd { kClosed, kOutOfTime, kTooLong };
-
-/// Reads `fd` until it closes, into `bytes`. Stops early when `wall_seconds` (> 0) runs out, or
-/// when `bytes` would pass `max_bytes` (> 0); then `bytes` holds at most `max_bytes`.
-ReadEnd readAll(int fd, double wall_seconds, std::uint64_t max_bytes, std::string& bytes) {
-  using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration<double>(wall_seconds);
-  char buffer[1 << 16];
-  for (;;) {
-    if (wall_seconds > 0.0) {
-      const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-      if (left <= 0.0) return ReadEnd::kOutOfTime;
-      pollfd wait{fd, POLLIN, 0};
-      // Whole milliseconds, rounded up, so the last wait does not spin at 0 ms.
-      const int ready = poll(&wait, 1, static_cast<int>(std::ceil(left * 1e3)));
-      if (ready < 0 && errno == EINTR) continue;
-      if (ready == 0) continue;  // the deadline check above decides
-    }
-    const ssize_t got = read(fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return ReadEnd::kClosed;
-    // Checked before the append, so the parent never holds more than max_bytes of the answer.
-    if (max_bytes > 0 && static_cast<std::uint64_t>(got) > max_bytes - bytes.size())
-      return ReadEnd::kTooLong;
-    bytes.append(buffer, static_cast<std::size_t>(got));
-  }
-}
-
 [[noreturn]] void runChild(const std::function<std::string()>& work, const ChildBudget& budget,
                            int answer_fd) {
 #ifndef SSCH_UNDER_SANITIZER
@@ -116,42 +91,82 @@ ReadEnd readAll(int fd, double wall_seconds, std::uint64_t max_bytes, std::strin
   _exit(0);
 }
 
-}  // namespace
+using Clock = std::chrono::steady_clock;
 
-bool childUnderSanitizer() {
-#ifdef SSCH_UNDER_SANITIZER
-  return true;
-#else
-  return false;
-#endif
-}
+/// A child that runInChildren started, seen from the parent.
+struct RunningChild {
+  std::size_t task = 0;  ///< its index in the tasks
+  pid_t pid = -1;
+  int answer_fd = -1;              ///< the read end of its answer pipe
+  Clock::time_point deadline;      ///< where its wall-clock budget ends (max(): no budget)
+  std::uint64_t answer_bytes = 0;  ///< ChildBudget::answer_bytes
+  std::string answer;              ///< what it has sent so far
+};
 
-ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBudget& budget) {
+/// Forks the child of `tasks[index]`.
+RunningChild startChild(std::size_t index, const ChildTask& task) {
   int pipe_fds[2];
   // Close-on-exec: no program that another thread starts meanwhile inherits the pipe.
   if (pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw std::system_error(errno, std::generic_category(), "pipe");
-  const pid_t child = fork();
-  if (child < 0) {
+  const pid_t pid = fork();
+  if (pid < 0) {
     const int fork_error = errno;
     close(pipe_fds[0]);
     close(pipe_fds[1]);
     throw std::system_error(fork_error, std::generic_category(), "fork");
   }
-  if (child == 0) {
+  if (pid == 0) {
     close(pipe_fds[0]);
-    runChild(work, budget, pipe_fds[1]);
+    runChild(task.work, task.budget, pipe_fds[1]);
   }
   close(pipe_fds[1]);
-  ChildOutcome outcome;
-  const ReadEnd read_end =
-      readAll(pipe_fds[0], budget.wall_seconds, budget.answer_bytes, outcome.answer);
-  if (read_end != ReadEnd::kClosed) kill(child, SIGKILL);
-  close(pipe_fds[0]);
-  int status = 0;
-  while (waitpid(child, &status, 0) < 0) {
-    if (errno != EINTR) throw std::system_error(errno, std::generic_category(), "waitpid");
+  RunningChild child;
+  child.task = index;
+  child.pid = pid;
+  child.answer_fd = pipe_fds[0];
+  child.deadline = Clock::time_point::max();
+  if (task.budget.wall_seconds > 0.0) {
+    child.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(task.budget.wall_seconds));
   }
+  child.answer_bytes = task.budget.answer_bytes;
+  return child;
+}
+
+enum class ReadEnd {
+  kOpen,       ///< the pipe may bring more
+  kClosed,     ///< the child closed it: it answered or died
+  kOutOfTime,  ///< the wall-clock budget ran out
+  kTooLong,    ///< the answer would pass ChildBudget::answer_bytes
+  kAbandoned,  ///< the parent gives up on the child (runInChildren is throwing)
+};
+
+/// One read from the child's pipe, which poll found ready.
+ReadEnd readSome(RunningChild& child, std::string& buffer) {
+  const ssize_t got = read(child.answer_fd, buffer.data(), buffer.size());
+  if (got < 0 && errno == EINTR) return ReadEnd::kOpen;
+  if (got <= 0) return ReadEnd::kClosed;
+  // Checked before the append, so the parent never holds more than answer_bytes of the answer.
+  if (child.answer_bytes > 0 &&
+      static_cast<std::uint64_t>(got) > child.answer_bytes - child.answer.size())
+    return ReadEnd::kTooLong;
+  child.answer.append(buffer.data(), static_cast<std::size_t>(got));
+  return ReadEnd::kOpen;
+}
+
+/// Kills the child unless it closed its pipe itself, reaps it and says how it ended.
+ChildOutcome endChild(RunningChild& child, ReadEnd read_end) {
+  if (read_end != ReadEnd::kClosed) kill(child.pid, SIGKILL);
+  close(child.answer_fd);
+  int status = 0;
+  while (waitpid(child.pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      if (read_end == ReadEnd::kAbandoned) break;  // a destructor: nothing to throw to
+      throw std::system_error(errno, std::generic_category(), "waitpid");
+    }
+  }
+  ChildOutcome outcome;
   if (read_end == ReadEnd::kOutOfTime) {
     outcome.end = ChildOutcome::End::kWallBudget;
   } else if (read_end == ReadEnd::kTooLong) {
@@ -164,8 +179,71 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBud
     outcome.end = ChildOutcome::End::kExitCode;
     outcome.exit_code = WEXITSTATUS(status);
   }
-  if (outcome.end != ChildOutcome::End::kAnswered) outcome.answer.clear();
+  if (outcome.end == ChildOutcome::End::kAnswered) outcome.answer = std::move(child.answer);
   return outcome;
+}
+
+}  // namespace
+
+bool childUnderSanitizer() {
+#ifdef SSCH_UNDER_SANITIZER
+  return true;
+#else
+  return false;
+#endif
+}
+
+ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBudget& budget) {
+  const ChildTask task{work, budget};
+  return runInChildren({&task, 1}, 1).front();
+}
+
+std::vector<ChildOutcome> runInChildren(std::span<const ChildTask> tasks, int parallel) {
+  const std::size_t most = static_cast<std::size_t>(std::max(parallel, 1));
+  std::vector<ChildOutcome> outcomes(tasks.size());
+  std::vector<RunningChild> running;
+  // If a pipe or a fork fails, no child of ours is left behind, running or unreaped.
+  struct Reaper {
+    std::vector<RunningChild>& children;
+    ~Reaper() {
+      for (RunningChild& child : children) endChild(child, ReadEnd::kAbandoned);
+    }
+  } reaper{running};
+  std::vector<pollfd> waits;
+  std::string buffer(1 << 16, '\0');
+  for (std::size_t next = 0; next < tasks.size() || !running.empty();) {
+    while (next < tasks.size() && running.size() < most) {
+      running.push_back(startChild(next, tasks[next]));
+      ++next;
+    }
+    // Wait until a pipe has bytes or closes, or the first wall-clock budget runs out.
+    Clock::time_point first_deadline = Clock::time_point::max();
+    waits.clear();
+    for (const RunningChild& child : running) {
+      first_deadline = std::min(first_deadline, child.deadline);
+      waits.push_back({child.answer_fd, POLLIN, 0});
+    }
+    int timeout_ms = -1;
+    if (first_deadline != Clock::time_point::max()) {
+      const double left = std::chrono::duration<double>(first_deadline - Clock::now()).count();
+      // Whole milliseconds, rounded up, so the last wait does not spin at 0 ms.
+      timeout_ms = static_cast<int>(std::ceil(std::max(left, 0.0) * 1e3));
+    }
+    const int ready = poll(waits.data(), waits.size(), timeout_ms);
+    if (ready < 0 && errno != EINTR)
+      throw std::system_error(errno, std::generic_category(), "poll");
+    const Clock::time_point now = Clock::now();
+    for (std::size_t k = running.size(); k-- > 0;) {  // backwards: erasing k keeps waits[j < k]
+      RunningChild& child = running[k];
+      ReadEnd read_end = ReadEnd::kOpen;
+      if (ready > 0 && waits[k].revents != 0) read_end = readSome(child, buffer);
+      if (read_end == ReadEnd::kOpen && now >= child.deadline) read_end = ReadEnd::kOutOfTime;
+      if (read_end == ReadEnd::kOpen) continue;
+      outcomes[child.task] = endChild(child, read_end);
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
+  return outcomes;
 }
 
 }  // namespace ssch::fit

@@ -13,11 +13,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <new>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -330,9 +332,10 @@ std::size_t LoadedMesh::triangles() const {
   return count;
 }
 
-LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
-  const std::string source = file.string();
-  const std::uint64_t size = checkReadable(file, source);
+namespace {
+
+/// A file's reader budgets, from its size.
+ChildBudget readerBudget(std::uint64_t size, const LoadOptions& options) {
   ChildBudget budget;  // the memory as kMemoryBase explains; CPU: + 1 s per MiB of the file
   budget.memory_bytes = kMemoryBase + kMemoryPerFileByte * size;
   budget.cpu_seconds = options.reader_cpu_seconds + static_cast<double>(size >> 20);
@@ -343,7 +346,12 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   // The child builds its whole answer within its memory budget, so an honest answer is never
   // longer. A longer one comes from a reader gone wrong that keeps writing into the pipe.
   budget.answer_bytes = budget.memory_bytes;
-  const ChildOutcome outcome = runInChild([&] { return readAndEncode(source, options); }, budget);
+  return budget;
+}
+
+/// The mesh in the reader's answer, or the error its end means.
+LoadedMesh meshOf(const ChildOutcome& outcome, const std::string& source,
+                  const ChildBudget& budget) {
   switch (outcome.end) {
     case ChildOutcome::End::kAnswered:
       break;
@@ -372,6 +380,42 @@ LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& option
   if (outcome.answer.empty()) throw InputError(source + ": the mesh reader gave no answer");
   if (outcome.answer[0] == 'E') throw InputError(oneLine(outcome.answer.substr(1)));
   return decodeMeshAnswer(outcome.answer, source);
+}
+
+}  // namespace
+
+LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options) {
+  const std::string source = file.string();
+  const ChildBudget budget = readerBudget(checkReadable(file, source), options);
+  return meshOf(runInChild([&] { return readAndEncode(source, options); }, budget), source, budget);
+}
+
+std::vector<MeshRead> loadMeshes(std::span<const std::filesystem::path> files,
+                                 const LoadOptions& options) {
+  std::vector<MeshRead> reads(files.size());
+  std::vector<std::string> sources(files.size());
+  std::vector<ChildTask> tasks;
+  std::vector<std::size_t> file_of_task;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    sources[i] = files[i].string();
+    try {
+      const ChildBudget budget = readerBudget(checkReadable(files[i], sources[i]), options);
+      tasks.push_back({[&, i] { return readAndEncode(sources[i], options); }, budget});
+      file_of_task.push_back(i);
+    } catch (...) {
+      reads[i].error = std::current_exception();
+    }
+  }
+  const std::vector<ChildOutcome> outcomes = runInChildren(tasks, options.parallel_reads);
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const std::size_t i = file_of_task[t];
+    try {
+      reads[i].mesh = meshOf(outcomes[t], sources[i], tasks[t].budget);
+    } catch (...) {
+      reads[i].error = std::current_exception();
+    }
+  }
+  return reads;
 }
 
 std::string ignoredPrimitivesWarning(const LoadedMesh& mesh) {

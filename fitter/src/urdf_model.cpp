@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -76,11 +78,44 @@ std::map<std::string, LinkPlace> buildFrames(const UrdfRobot& robot, const Robot
   return place;
 }
 
+/// The geometry a link is fitted with: its collision elements or, when it has none and
+/// RobotOptions::use_visual is set, its visual ones.
+struct LinkGeometry {
+  const std::vector<UrdfGeometry>& elements;
+  bool visual = false;
+};
+
+LinkGeometry fittedGeometry(const UrdfLink& link, const RobotOptions& options) {
+  const bool visual = link.collision.empty() && options.use_visual && !link.visual.empty();
+  return {visual ? link.visual : link.collision, visual};
+}
+
+std::string meshKey(const UrdfGeometry& element) {
+  return element.file.lexically_normal().string();
+}
+
 /// Vertices of one element in its link's frame.
 class ElementVertices {
  public:
-  ElementVertices(const RobotOptions& options, std::vector<std::string>& warnings)
-      : options_(options), warnings_(warnings) {}
+  /// Reads every mesh file the robot's fitted geometry names, LoadOptions::parallel_reads at a
+  /// time. A file's warning or error is reported where the serial walk over the links first
+  /// needs the file, so the messages come in the order of the URDF.
+  ElementVertices(const UrdfRobot& robot, const RobotOptions& options,
+                  std::vector<std::string>& warnings)
+      : options_(options), warnings_(warnings) {
+    std::vector<std::filesystem::path> files;
+    std::vector<std::string> keys;
+    for (const UrdfLink& link : robot.links) {
+      for (const UrdfGeometry& element : fittedGeometry(link, options).elements) {
+        if (element.kind != UrdfGeometry::Kind::kMesh || !element.problem.empty()) continue;
+        if (std::find(keys.begin(), keys.end(), meshKey(element)) != keys.end()) continue;
+        keys.push_back(meshKey(element));
+        files.push_back(element.file);
+      }
+    }
+    std::vector<MeshRead> reads = loadMeshes(files, options.load);
+    for (std::size_t k = 0; k < keys.size(); ++k) reads_.emplace(keys[k], std::move(reads[k]));
+  }
 
   /// Pieces of the element (one unless a mesh is split per node or mesh), in the link frame.
   std::vector<MeshPiece> pieces(const UrdfGeometry& element, const std::string& where,
@@ -112,22 +147,29 @@ class ElementVertices {
  private:
   const LoadedMesh& mesh(const UrdfGeometry& element, const std::string& where) {
     if (!element.problem.empty()) throw InputError(element.problem);
-    const std::string key = element.file.lexically_normal().string();
-    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    auto it = reads_.find(meshKey(element));
+    if (it == reads_.end()) {  // every mesh is read up front; this only keeps mesh() total
+      it = reads_.emplace(meshKey(element), loadMeshes({&element.file, 1}, options_.load).front())
+               .first;
+    }
+    MeshRead& read = it->second;
     try {
-      LoadedMesh loaded = loadMesh(element.file, options_.load);
-      if (std::string warning = ignoredPrimitivesWarning(loaded); !warning.empty()) {
-        warnings_.push_back(where + ": " + warning);
-      }
-      return cache_.emplace(key, std::move(loaded)).first->second;
+      if (read.error) std::rethrow_exception(read.error);
     } catch (const InputError& e) {
       throw InputError(where + ": mesh '" + element.filename + "': " + e.what());
     }
+    if (warned_.insert(it->first).second) {
+      if (std::string warning = ignoredPrimitivesWarning(read.mesh); !warning.empty()) {
+        warnings_.push_back(where + ": " + warning);
+      }
+    }
+    return read.mesh;
   }
 
   const RobotOptions& options_;
   std::vector<std::string>& warnings_;
-  std::map<std::string, LoadedMesh> cache_;
+  std::map<std::string, MeshRead> reads_;  ///< by meshKey
+  std::set<std::string> warned_;           ///< keys whose warning has been given
 };
 
 /// One line for every link without geometry: a robot has many frames-only links (mounts, camera
@@ -170,12 +212,11 @@ RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
   RobotInput out;
   out.model.name = robot.name.empty() ? std::string("robot") : robot.name;
   const std::map<std::string, LinkPlace> place = buildFrames(robot, options, out.model);
-  ElementVertices vertices(options, out.warnings);
+  ElementVertices vertices(robot, options, out.warnings);
   std::vector<std::string> skipped;  // links without geometry, reported in one line
   for (const UrdfLink& link : robot.links) {
     const std::string where = robot.source + ": link '" + link.name + "'";
-    const bool visual = link.collision.empty() && options.use_visual && !link.visual.empty();
-    const std::vector<UrdfGeometry>& elements = visual ? link.visual : link.collision;
+    const auto [elements, visual] = fittedGeometry(link, options);
     if (elements.empty()) {
       skipped.push_back(link.name);
       continue;

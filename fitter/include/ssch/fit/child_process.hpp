@@ -22,6 +22,10 @@
 //    and the caller reports that in one line. Under those sanitizers stderr is kept, so that their
 //    own reports stay visible.
 //
+// runInChildren runs several such works at once, all forked from the calling thread (which waits
+// on all their pipes with one poll), so that reading many meshes takes the time of the slowest
+// few rather than of all.
+//
 // fork copies only the calling thread. In a program that runs other threads, `work` must not need
 // a lock that one of them may hold (ssch-fit reads every mesh before it starts threads); if it
 // does, the wall-clock budget ends the wait.
@@ -29,7 +33,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace ssch::fit {
 
@@ -56,9 +62,21 @@ struct ChildOutcome {
   int exit_code = 0;
 };
 
+/// One work for runInChildren, with its own budget.
+struct ChildTask {
+  std::function<std::string()> work;
+  ChildBudget budget;
+};
+
 /// Runs `work` in a child process with `budget` (see above). Throws std::system_error if the pipe
 /// or the child cannot be made.
 ChildOutcome runInChild(const std::function<std::string()>& work, const ChildBudget& budget);
+
+/// Runs every task in its own child process, as runInChild does, with at most `parallel` (>= 1)
+/// children alive at a time; the tasks start in their order. The outcomes are in the order of
+/// `tasks`. Throws std::system_error if a pipe or a child cannot be made, after killing and
+/// reaping the children already started.
+std::vector<ChildOutcome> runInChildren(std::span<const ChildTask> tasks, int parallel);
 
 /// Whether this build runs under Address- or ThreadSanitizer. Then a child has no memory budget
 /// (ChildBudget::memory_bytes is ignored), keeps its stderr, and a crash in it is reported by the

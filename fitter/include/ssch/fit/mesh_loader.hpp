@@ -30,7 +30,9 @@
 #pragma once
 
 #include <cstddef>
+#include <exception>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,9 @@ struct LoadOptions {
   /// The reader's CPU budget in seconds, on top of 1 s per MiB of the file (assimp loops forever
   /// on some broken files).
   double reader_cpu_seconds = 60.0;
+  /// How many files loadMeshes reads at once, each in a child process of its own (below 1: 1).
+  /// Each child has its own memory budget, so a hostile file in each may cost that many budgets.
+  int parallel_reads = 1;
 };
 
 /// The vertices of one mesh instance: one aiMesh referenced by one node.
@@ -73,6 +78,18 @@ struct LoadedMesh {
 /// other threads, a reader blocked on a lock that one of them held at the fork is killed after
 /// 10 x its CPU budget in real time, and that is a std::runtime_error (not the file's fault).
 LoadedMesh loadMesh(const std::filesystem::path& file, const LoadOptions& options = {});
+
+/// What loadMeshes read from one file: the mesh, or the exception loadMesh would have thrown.
+struct MeshRead {
+  LoadedMesh mesh;
+  std::exception_ptr error;  ///< null when `mesh` was read
+};
+
+/// loadMesh of every file, up to LoadOptions::parallel_reads at a time, all forked from the
+/// calling thread (runInChildren). The reads are in the order of `files`; each file is read in
+/// full whatever the others' outcome, so the caller reports the first error in its own order.
+std::vector<MeshRead> loadMeshes(std::span<const std::filesystem::path> files,
+                                 const LoadOptions& options = {});
 
 /// "FILE: ignored 2 points and 1 line (points and lines enclose no volume)", naming only the
 /// kinds present; empty when nothing was ignored.
