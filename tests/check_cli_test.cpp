@@ -80,6 +80,25 @@ TEST(CheckCli, SummaryAgreesWithTheCycleCsv) {
   }
 }
 
+// A joint at the largest speeds with no latency cannot stop: the decision is to brake. With
+// qd = 1e308, eq. 36's mean speed overflowed, inf x 0 was NaN, the interval shrank to q and the
+// decision was "safe to wait one more cycle" (intervals_test has the arithmetic).
+TEST(CheckCli, AJointTooFastToStopMeansBrake) {
+  const fs::path model = test::sourceDir() / "data/humanoid/model.json";
+  const std::string q = "0,0,0,-0.9,0.4,-0.81,-1.2,0,0,0,-0.9,0.4,-0.81,-1.2,0,0,0,0,0";
+  for (const char* speed : {"1e200", "1e308", "1.7976931348623157e308"}) {
+    const std::string qd = "0,0,0,0,0," + std::string(speed) + ",0,0,0,0,0,0,0,0,0,0,0,0,0";
+    for (const char* mode : {"plain", "realtime"}) {
+      const test::ChildResult r = test::runChild(
+          {SSCH_CHECK_EXE, model.string(), "--mode", mode, "--latency", "0", "--q", q, "--qd", qd},
+          600.0);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_NE(r.out.find("decision: BRAKE"), std::string::npos) << speed << " " << mode << "\n"
+                                                                  << r.out;
+    }
+  }
+}
+
 // The plot's title is the model's name, which the model file sets: it reached python through a
 // shell command line, so a quote in it ran commands. And the plot's data went to a fixed name in
 // TMPDIR, left there when the plot failed.

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,43 @@ TEST(BrakingInterval, ZeroLatencyIsTheStoppingDistance) {
     EXPECT_LE(r.lo, std::min(1.0, 1.0 + stop));
     EXPECT_GE(r.hi, std::max(1.0, 1.0 + stop));
   }
+}
+
+// Speeds, accelerations and latencies at the ends of the double range, and at the ends of the
+// range that intervals.cpp computes in double (1e-50 to 1e50): eq. 35-37 in long double (whose
+// exponent reaches 1e4932, so nothing overflows or underflows there) must lie inside the
+// interval, which is never NaN. With qd = 1e308 and no latency, (qd + qd_end) / 2 overflowed to
+// inf, inf x 0 was NaN and the interval shrank to q: a "safe" verdict for a joint that cannot stop.
+TEST(BrakingInterval, ExtremeInputsNeverShrinkTheInterval) {
+  const double most = std::numeric_limits<double>::max();
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  long cases = 0;
+  for (const double q : {0.0, 1.0, -3e5})
+    for (const double qd : {0.0, tiny, 1e-300, 1e-50, 2.5, 1e50, 1e200, 1e308, most, -most})
+      for (const double a_max : {1e-300, 1e-50, 1.0, 1e50, 1e300, most})
+        for (const double a_brake : {1e-300, 1e-50, 1.0, 1e50, most})
+          for (const double latency : {0.0, 1e-300, 1e-50, 0.01, 1e50, 1e300}) {
+            const Interval r = brakingInterval(q, qd, a_max, a_brake, latency);
+            ASSERT_FALSE(std::isnan(r.lo) || std::isnan(r.hi))
+                << q << " " << qd << " " << a_max << " " << a_brake << " " << latency;
+            L lo = q;
+            L hi = q;
+            for (const int sign : {-1, 1}) {
+              const L qd_end = L(qd) + sign * L(a_max) * L(latency);
+              const L q_end = L(q) + (L(qd) + qd_end) / 2 * L(latency) +
+                              qd_end * std::abs(qd_end) / (2 * L(a_brake));
+              lo = std::min(lo, q_end);
+              hi = std::max(hi, q_end);
+            }
+            EXPECT_LE(L(r.lo), lo)
+                << q << " " << qd << " " << a_max << " " << a_brake << " " << latency;
+            EXPECT_GE(L(r.hi), hi)
+                << q << " " << qd << " " << a_max << " " << a_brake << " " << latency;
+            ++cases;
+          }
+  EXPECT_EQ(cases, 3 * 10 * 6 * 5 * 6);
+  // The case that was found: all the way to +inf, not [0, 0].
+  EXPECT_EQ(brakingInterval(0.0, 1e308, 1.0, 1.0, 0.0).hi, std::numeric_limits<double>::infinity());
 }
 
 // -------------------------------------------------------------------------------------------
@@ -413,6 +451,40 @@ TEST(JointIntervals, MimicValuesStayInsideTheirIntervals) {
       EXPECT_EQ(value, -2.0 * sample[j1] + 0.3);
       EXPECT_TRUE(out[f2].contains(value))
           << value << " not in [" << out[f2].lo << ", " << out[f2].hi << "]";
+    }
+  }
+}
+
+// A mimic with multiplier 0 stays at its offset, even when its continuous master's interval is
+// unbounded (0 x inf is NaN), and such a master's interval is unbounded, not NaN.
+TEST(JointIntervals, AMimicOfAnUnboundedMasterIsNeverNaN) {
+  Model m;
+  m.frames.push_back(frame("base", "", std::nullopt));
+  Joint master = revolute("master", 0.0, 0.0);
+  master.type = JointType::kContinuous;
+  m.frames.push_back(frame("f1", "base", master));
+  for (const double multiplier : {0.0, 2.0}) {
+    Joint pinned = revolute("pinned", -1.0, 1.0);
+    pinned.mimic = Mimic{"master", multiplier, 0.25};
+    if (m.frames.size() == 3) m.frames.pop_back();
+    m.frames.push_back(frame("f2", "f1", pinned));
+    validateModel(m, "test");
+    const Kinematics k(m);
+    const JointIntervals ji(k, defaults(0.0));
+    std::vector<Interval> out(k.frameCount());
+    const std::vector<double> q = {0.0};
+    const std::vector<double> qd = {std::numeric_limits<double>::max()};
+    ji.compute(q, qd, out);
+    const Interval unbounded = out[k.frameIndex("f1")];
+    EXPECT_EQ(unbounded.hi, std::numeric_limits<double>::infinity());
+    const Interval mimic = out[k.frameIndex("f2")];
+    ASSERT_FALSE(std::isnan(mimic.lo) || std::isnan(mimic.hi));
+    if (multiplier == 0.0) {
+      EXPECT_TRUE(mimic.contains(0.25));
+      EXPECT_LT(mimic.width(), 1e-12);
+    } else {
+      EXPECT_EQ(mimic.lo, -1.0);  // unbounded, then limited to the mimic's own limits
+      EXPECT_EQ(mimic.hi, 1.0);
     }
   }
 }
