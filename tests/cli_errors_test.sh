@@ -62,6 +62,17 @@ expect "info export is the model" "the output of --export is also the input mode
 expect "info export format" "unknown mesh format '.json'" -- "$info" "$model" --export "$work/bodies.json"
 [ -s "$work/stdout" ] && { echo "FAIL info export format: printed $(head -c 200 "$work/stdout")"; failures=$((failures + 1)); }
 
+# Several outputs are written as one: a bad --plot-pair or an output that cannot be written is
+# found before the run, and none of the other outputs is left behind.
+mkdir -p "$work/several"
+expect "plot pair before the run" "--plot-pair: 'lHand,nose' is not a checked pair" -- "$check" "$model" --q "$zeros" --out "$work/several/c.csv" --pairs-out "$work/several/p.csv" --export-swept "$work/several/swept" --plot "$work/several/f.png" --plot-pair "lHand,nose"
+expect "one output cannot be written" "several/missing/p.csv: cannot write the file: No such file or directory" -- "$check" "$model" --q "$zeros" --out "$work/several/c.csv" --pairs-out "$work/several/missing/p.csv"
+expect "plot pair without plot" "--plot-pair requires --plot" -- "$check" "$model" --q "$zeros" --plot-pair "lHand,rHand"
+if [ -n "$(find "$work/several" -type f)" ]; then
+  echo "FAIL several outputs: left $(find "$work/several" -type f | head -3)"
+  failures=$((failures + 1))
+fi
+
 # And the good path: the whole pair table of one state, closest pair first.
 cases=$((cases + 1))
 if ! "$check" "$model" --q "$zeros" --mode plain --quiet --pairs-out "$work/pairs.csv" ||

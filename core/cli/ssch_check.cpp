@@ -88,21 +88,33 @@ std::string shortest(double x) {
   return std::string(buffer, end);
 }
 
-void writeCycles(const Checker& checker, const std::vector<CycleRecord>& records,
-                 const std::string& file) {
+/// A CSV field (RFC 4180): the names come from the model, which may put commas, quotes or line
+/// breaks into them.
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
+std::string cyclesCsv(const Checker& checker, const std::vector<CycleRecord>& records) {
   std::ostringstream csv;
   csv << "t,brake,min_distance,body_a,body_b,flops\n";
   for (const CycleRecord& r : records) {
     csv << shortest(r.t) << ',' << (r.result.brake ? 1 : 0) << ','
-        << shortest(r.result.min_distance) << ',' << pairName(checker, r.result.min_pair, true)
-        << ',' << pairName(checker, r.result.min_pair, false) << ',' << r.result.distance_flops
+        << shortest(r.result.min_distance) << ','
+        << csvField(pairName(checker, r.result.min_pair, true)) << ','
+        << csvField(pairName(checker, r.result.min_pair, false)) << ',' << r.result.distance_flops
         << '\n';
   }
-  writeFileAtomically(file, csv.str());
+  return csv.str();
 }
 
 // The whole pair table of the checker's last cycle, closest pairs first.
-void writePairs(const Checker& checker, const std::string& file) {
+std::string pairsCsv(const Checker& checker) {
   std::vector<int> order(checker.pairs().size());
   for (std::size_t p = 0; p < order.size(); ++p) order[p] = static_cast<int>(p);
   std::stable_sort(order.begin(), order.end(),
@@ -111,13 +123,13 @@ void writePairs(const Checker& checker, const std::string& file) {
   csv << "body_a,body_b,lca_frame,swept_points_a,swept_points_b,distance_bound\n";
   for (const int p : order) {
     const BodyPair& pair = checker.pairs()[p];
-    csv << checker.model().bodies[pair.body_a].name << ','
-        << checker.model().bodies[pair.body_b].name << ','
-        << checker.kinematics().frame(pair.lca).name << ','
+    csv << csvField(checker.model().bodies[pair.body_a].name) << ','
+        << csvField(checker.model().bodies[pair.body_b].name) << ','
+        << csvField(checker.kinematics().frame(pair.lca).name) << ','
         << checker.sweptVolumes()[pair.volume_a].count << ','
         << checker.sweptVolumes()[pair.volume_b].count << ',' << shortest(checker.bound(p)) << '\n';
   }
-  writeFileAtomically(file, csv.str());
+  return csv.str();
 }
 
 // The files of --export-swept, one per checked pair, named after its bodies.
@@ -133,14 +145,15 @@ std::vector<std::string> sweptFiles(const Checker& checker, const std::string& d
 }
 
 // Each pair's two swept volumes, to `files` (sweptFiles).
-void exportSwept(const Checker& checker, const std::vector<std::string>& files) {
+void stageSwept(const Checker& checker, const std::vector<std::string>& files,
+                OutputFiles& outputs) {
   for (std::size_t p = 0; p < files.size(); ++p) {
     const BodyPair& pair = checker.pairs()[p];
-    exportMeshes({{checker.model().bodies[pair.body_a].name,
-                   supportMesh(checker.sweptVolume(pair.volume_a))},
-                  {checker.model().bodies[pair.body_b].name,
-                   supportMesh(checker.sweptVolume(pair.volume_b))}},
-                 files[p]);
+    outputs.stage(files[p], meshFileContent({{checker.model().bodies[pair.body_a].name,
+                                              supportMesh(checker.sweptVolume(pair.volume_a))},
+                                             {checker.model().bodies[pair.body_b].name,
+                                              supportMesh(checker.sweptVolume(pair.volume_b))}},
+                                            files[p]));
   }
 }
 
@@ -217,11 +230,11 @@ bool runLogged(const std::vector<std::string>& argv, const std::filesystem::path
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-void plot(const Model& model, const CheckerSettings& settings, const Trajectory& trajectory,
-          const std::string& file, const std::string& pair_name) {
+/// The PNG of the paper's Fig. 9; with `pair` >= 0 (named `pair_name`) that pair's series.
+std::string plotPng(const Model& model, const CheckerSettings& settings,
+                    const Trajectory& trajectory, int pair, const std::string& pair_name) {
   Checker plain(model, settings);
   Checker realtime(model, settings);
-  const int pair = pair_name.empty() ? -1 : findPair(plain, pair_name);
   std::ostringstream csv;
   csv.precision(17);
   csv << "t,state,plain,realtime,brake\n";
@@ -255,7 +268,7 @@ void plot(const Model& model, const CheckerSettings& settings, const Trajectory&
   }
   // The picture is made in the private folder and written by the checked writer, so a bad --plot
   // path is one line naming it (atomic_file.hpp).
-  writeFileAtomically(file, readFileBytes(png));
+  return readFileBytes(png);
 }
 
 void progress(std::size_t done, std::size_t total, double seconds) {
@@ -294,6 +307,7 @@ int run(const Options& options) {
   settings.budget_flops = options.budget_flops;
   const std::unique_ptr<Checker> checker_owner = makeChecker(model, settings, options.model);
   Checker& checker = *checker_owner;
+  const int plot_pair = options.plot_pair.empty() ? -1 : findPair(checker, options.plot_pair);
   const Kinematics& kinematics = checker.kinematics();
   const auto joints = static_cast<std::size_t>(kinematics.jointCount());
 
@@ -315,6 +329,11 @@ int run(const Options& options) {
     cli::checkOutputsApart(inputs, outputs);
     cli::createFolder(options.export_swept);
   }
+  // Each output is checked before the run: a folder that does not exist is found now, not after
+  // the last cycle.
+  for (const cli::NamedPath& output : outputs) {
+    if (!output.path.empty()) OutputFiles::probe(output.path);
+  }
   const CheckMode mode = options.mode == "plain" ? CheckMode::kPlain : CheckMode::kRealtime;
   const bool show_progress =
       !options.quiet && ::isatty(STDERR_FILENO) && trajectory.time.size() > 200;
@@ -334,17 +353,22 @@ int run(const Options& options) {
       progress(k + 1, trajectory.time.size(), std::chrono::duration<double>(after - start).count());
     }
   }
-  if (!options.out.empty()) writeCycles(checker, records, options.out);
-  if (!options.pairs_out.empty()) writePairs(checker, options.pairs_out);
+  // Every output is staged, then all are renamed together: one that fails leaves none behind.
+  OutputFiles written;
+  if (!options.out.empty()) written.stage(options.out, cyclesCsv(checker, records));
+  if (!options.pairs_out.empty()) written.stage(options.pairs_out, pairsCsv(checker));
   if (!options.export_swept.empty()) {
     // The swept volumes of the cycle with the smallest distance: rerun up to it.
     Checker replay(model, settings);
     for (std::size_t k = 0; k <= closest; ++k) {
       replay.cycle(trajectory.position[k], trajectory.velocity[k], mode);
     }
-    exportSwept(replay, swept_files);
+    stageSwept(replay, swept_files, written);
   }
-  if (!options.plot.empty()) plot(model, settings, trajectory, options.plot, options.plot_pair);
+  if (!options.plot.empty()) {
+    written.stage(options.plot, plotPng(model, settings, trajectory, plot_pair, options.plot_pair));
+  }
+  written.commit();
 
   if (!options.quiet) {
     const CheckerCounts c = checker.counts();
@@ -409,10 +433,11 @@ int main(int argc, char** argv) {
   app.add_option("--deceleration", o.deceleration, "a_B for joints the model gives none [rad/s^2]")
       ->check(ssch::cli::finiteAtLeastZero(true));
   app.add_option("--out", o.out, "per-cycle CSV: t,brake,min_distance,body_a,body_b,flops");
-  app.add_option("--plot", o.plot, "PNG of distances over time (paper Fig. 9)");
+  auto* plot = app.add_option("--plot", o.plot, "PNG of distances over time (paper Fig. 9)");
   app.add_option("--pairs-out", o.pairs_out,
                  "CSV of every pair's distance bound at the last cycle, closest first");
-  app.add_option("--plot-pair", o.plot_pair, "plot this pair 'A,B' instead of the minimum");
+  app.add_option("--plot-pair", o.plot_pair, "plot this pair 'A,B' instead of the minimum")
+      ->needs(plot);
   app.add_option("--export-swept", o.export_swept, "folder for every pair's swept volumes (OBJ)");
   app.add_flag("--quiet", o.quiet, "no summary, no progress bar");
   if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-check"); code >= 0) {

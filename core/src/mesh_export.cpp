@@ -49,7 +49,8 @@ aiMesh* toAssimp(const NamedMesh& named) {
 
 }  // namespace
 
-void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::path& file) {
+std::string meshFileContent(const std::vector<NamedMesh>& meshes,
+                            const std::filesystem::path& file) {
   const char* format = formatFor(file);
   aiScene scene;  // owns and frees everything attached below
   scene.mNumMaterials = 1;
@@ -63,8 +64,8 @@ void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::p
     scene.mMeshes[i] = toAssimp(meshes[i]);
     scene.mRootNode->mMeshes[i] = i;
   }
-  // To memory, then through the checked writer: assimp's own file writer ignores write errors,
-  // so a full disk left a truncated mesh and success.
+  // To memory, for the checked writer: assimp's own file writer ignores write errors, so a full
+  // disk left a truncated mesh and success.
   Assimp::Exporter exporter;
   const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, format);
   if (blob == nullptr) {
@@ -73,7 +74,11 @@ void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::p
   // The formats used here (OBJ without materials, STL, PLY) are one file; more would be lost.
   if (blob->next != nullptr)
     throw std::logic_error(std::string("mesh format ") + format + " writes two files");
-  writeFileAtomically(file, std::string_view(static_cast<const char*>(blob->data), blob->size));
+  return std::string(static_cast<const char*>(blob->data), blob->size);
+}
+
+void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::path& file) {
+  writeFileAtomically(file, meshFileContent(meshes, file));
 }
 
 std::string MeshFileNames::operator()(const std::string& name, const std::string& extension) {

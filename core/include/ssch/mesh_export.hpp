@@ -22,6 +22,12 @@ struct NamedMesh {
 /// cannot export the meshes.
 void exportMeshes(const std::vector<NamedMesh>& meshes, const std::filesystem::path& file);
 
+/// The bytes exportMeshes writes to `file` (whose extension sets the format), for a caller that
+/// writes several outputs as one (OutputFiles, atomic_file.hpp). Throws as exportMeshes does,
+/// except for the write.
+std::string meshFileContent(const std::vector<NamedMesh>& meshes,
+                            const std::filesystem::path& file);
+
 /// File names for meshes named after bodies, in a folder of exports. Body names come from URDFs
 /// and models, which are untrusted: a name "../../x" must not write outside the folder. So each
 /// name becomes one plain path component: '/', '\\' and control characters become '_', and "",
