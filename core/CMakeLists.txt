@@ -17,6 +17,7 @@ add_library(ssch_core
   src/checker.cpp
   src/trajectory.cpp
   src/utf8.cpp
+  src/number_text.cpp
 )
 add_library(ssch::core ALIAS ssch_core)
 target_include_directories(ssch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

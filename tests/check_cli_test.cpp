@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,6 +98,67 @@ TEST(CheckCli, AJointTooFastToStopMeansBrake) {
                                                                   << r.out;
     }
   }
+}
+
+/// The rows of an RFC 4180 CSV text: fields split at commas outside quotes, "" inside quotes is
+/// one quote, and a line break inside quotes is part of the field.
+std::vector<std::vector<std::string>> csvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1, std::vector<std::string>(1));
+  bool quoted = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    std::string& field = rows.back().back();
+    if (quoted) {
+      if (c == '"' && k + 1 < text.size() && text[k + 1] == '"') {
+        field += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      rows.back().emplace_back();
+    } else if (c == '\n') {
+      rows.emplace_back(1);
+    } else {
+      field += c;
+    }
+  }
+  if (rows.back() == std::vector<std::string>(1)) rows.pop_back();  // after the last line break
+  return rows;
+}
+
+// Body names come from the model file: a comma, a quote or a line break in one split its CSV
+// rows (7 fields, then 2) before the fields were quoted.
+TEST(CheckCli, NamesWithCommasQuotesAndLineBreaksStayOneCsvField) {
+  test::ScratchDir dir("check_cli_names");
+  const std::string odd = "l,Hand \"x\"\nnext";
+  std::string text = test::readBytes((test::sourceDir() / "data/humanoid/model.json").string());
+  for (std::size_t at; (at = text.find("\"lHand\"")) != std::string::npos;) {
+    text.replace(at, 7, R"("l,Hand \"x\"\nnext")");
+  }
+  const fs::path model = dir / "odd.json";
+  std::ofstream(model, std::ios::binary) << text;
+  const fs::path cycles = dir / "cycles.csv";
+  const fs::path pairs = dir / "pairs.csv";
+  const test::ChildResult r =
+      test::runChild({SSCH_CHECK_EXE, model.string(), "--mode", "plain", "--quiet", "--q",
+                      "0,0,0,-0.9,0.4,-0.81,-1.2,0,0,0,-0.9,0.4,-0.81,-1.2,0,0,0,0,0", "--out",
+                      cycles.string(), "--pairs-out", pairs.string()},
+                     600.0);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto pair_rows = csvRows(test::readBytes(pairs.string()));
+  ASSERT_EQ(pair_rows.size(), 282u);  // the header and 281 pairs
+  int odd_rows = 0;
+  for (const auto& row : pair_rows) {
+    ASSERT_EQ(row.size(), 6u);
+    odd_rows += row[0] == odd || row[1] == odd;
+  }
+  EXPECT_GT(odd_rows, 0);
+  for (const auto& row : csvRows(test::readBytes(cycles.string()))) EXPECT_EQ(row.size(), 6u);
 }
 
 // The plot's title is the model's name, which the model file sets: it reached python through a

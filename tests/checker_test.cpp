@@ -254,6 +254,28 @@ TEST(Checker, MissingAccelerationIsAClearErrorUnlessDefaulted) {
   EXPECT_NO_THROW(Checker(model, settings));
 }
 
+// A model of 20,000 bodies asked for 24 GB of pairs and ended in std::bad_alloc; past kMaxPairs
+// it is an InputError, found before any pair is made.
+TEST(Checker, TooManyPairsAreAClearErrorBeforeAnyIsMade) {
+  Model model = humanoid();
+  const Body body = model.bodies.front();
+  model.ignore_pairs.clear();
+  model.bodies.clear();
+  for (int k = 0; k < 2897; ++k) {  // 2,897 x 2,896 / 2 = 4,194,856 pairs > 2^22
+    model.bodies.push_back(body);
+    model.bodies.back().name = std::to_string(k);
+  }
+  model.ignore_pairs.push_back({"0", "1", "adjacent"});
+  try {
+    Checker checker(model, paperSettings());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "2897 bodies make 4194856 pairs (1 of them ignored); the checker takes at most "
+              "4194304");
+  }
+}
+
 // Returns the number of approved cycles.
 int expectNoMissedCollision(const Trajectory& trajectory, double safety, CheckMode mode) {
   CheckerSettings settings = paperSettings();

@@ -34,6 +34,7 @@ expect() {
 
 expect "q arity" "--q: expected 19 values" -- "$check" "$model" --q "0,0"
 expect "q NaN" "is not a finite number" -- "$check" "$model" --q "nan,${zeros#0,}"
+expect "q trailing comma" "--q: '' is not a finite number (after the last comma)" -- "$check" "$model" --q "$zeros,"
 expect "qd arity" "--qd: expected 19 values" -- "$check" "$model" --q "$zeros" --qd "1"
 expect "no input" "give the state with --q" -- "$check" "$model"
 expect "bad mode" "--mode" -- "$check" "$model" --q "$zeros" --mode fast
@@ -70,6 +71,13 @@ expect "one output cannot be written" "several/missing/p.csv: cannot write the f
 expect "plot pair without plot" "--plot-pair requires --plot" -- "$check" "$model" --q "$zeros" --plot-pair "lHand,rHand"
 if [ -n "$(find "$work/several" -type f)" ]; then
   echo "FAIL several outputs: left $(find "$work/several" -type f | head -3)"
+  failures=$((failures + 1))
+fi
+
+# A subnormal number is a number (std::stod refused 1e-310 as "not a finite number").
+cases=$((cases + 1))
+if ! "$check" "$model" --q "1e-310,${zeros#0,}" --latency 1e-320 --quiet 2> "$work/stderr"; then
+  echo "FAIL subnormal numbers: $(head -c 300 "$work/stderr")"
   failures=$((failures + 1))
 fi
 

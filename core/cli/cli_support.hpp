@@ -10,12 +10,14 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <sys/stat.h>
 
+#include "ssch/number_text.hpp"
 #include "ssch/ssch.hpp"
 #include "ssch/utf8.hpp"
 
@@ -28,17 +30,15 @@ inline std::vector<double> parseNumberList(const std::string& text, std::size_t 
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !std::isfinite(value)) {
+    const std::optional<double> value = parseDouble(item);
+    if (!value || !std::isfinite(*value)) {
       throw InputError(option + ": '" + item + "' is not a finite number");
     }
-    values.push_back(value);
+    values.push_back(*value);
+  }
+  // getline gives no empty item after a last comma: "0,0," would read as "0,0".
+  if (!text.empty() && text.back() == ',') {
+    throw InputError(option + ": '' is not a finite number (after the last comma)");
   }
   if (values.size() != expected) {
     throw InputError(option + ": expected " + std::to_string(expected) +
@@ -51,15 +51,9 @@ inline std::vector<double> parseNumberList(const std::string& text, std::size_t 
 inline CLI::Validator finiteAtLeastZero(bool strictly_positive = false) {
   return CLI::Validator(
       [strictly_positive](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double value = 0.0;
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        const bool ok = used == text.size() && std::isfinite(value) &&
-                        (strictly_positive ? value > 0.0 : value >= 0.0);
+        const std::optional<double> value = parseDouble(text);
+        const bool ok =
+            value && std::isfinite(*value) && (strictly_positive ? *value > 0.0 : *value >= 0.0);
         return ok ? ""
                   : std::string("expected a finite number ") +
                         (strictly_positive ? "> 0" : ">= 0") + ", got '" + text + "'";
@@ -189,6 +183,9 @@ int exitCodeOf(const char* program, Work&& work) {
   } catch (const InputError& e) {
     std::cerr << errorLine(program, e.what());
     return 2;
+  } catch (const std::bad_alloc&) {  // its what() is "std::bad_alloc"
+    std::cerr << errorLine(program, "out of memory");
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << errorLine(program, e.what());
     return 1;

@@ -54,6 +54,13 @@ Checker::Checker(const Model& model, const CheckerSettings& settings)
     ignored.insert({p.body_a, p.body_b});
     ignored.insert({p.body_b, p.body_a});
   }
+  // Counted before the pairs are made (ignored holds each ignored pair twice).
+  const std::uint64_t all_pairs = std::uint64_t(body_count) * (body_count - 1) / 2;
+  if (all_pairs - std::min<std::uint64_t>(all_pairs, ignored.size() / 2) > kMaxPairs) {
+    throw InputError(std::to_string(body_count) + " bodies make " + std::to_string(all_pairs) +
+                     " pairs (" + std::to_string(ignored.size() / 2) +
+                     " of them ignored); the checker takes at most " + std::to_string(kMaxPairs));
+  }
   std::vector<int> steps_needed(body_count, 0);
   for (int a = 0; a < body_count; ++a) {
     for (int b = a + 1; b < body_count; ++b) {

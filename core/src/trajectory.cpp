@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "ssch/input_file.hpp"
+#include "ssch/number_text.hpp"
 #include "ssch/utf8.hpp"
 
 namespace ssch {
@@ -24,19 +26,11 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 }
 
 double parseNumber(const std::string& cell, const std::string& where) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (cell.empty() || used != cell.size()) {
-    throw InputError(where + ": expected a number, got '" + excerpt(cell) + "'");
-  }
-  if (!std::isfinite(value))
+  const std::optional<double> value = parseDouble(cell);
+  if (!value) throw InputError(where + ": expected a number, got '" + excerpt(cell) + "'");
+  if (!std::isfinite(*value))
     throw InputError(where + ": expected a finite number, got '" + excerpt(cell) + "'");
-  return value;
+  return *value;
 }
 
 }  // namespace
