@@ -16,6 +16,7 @@
 #include "ssch/model_json.hpp"
 #include "ssch/trajectory.hpp"
 #include "support/braking_motion.hpp"
+#include "support/input_error.hpp"
 #include "support/source_dir.hpp"
 
 // Counts every malloc of this process while `g_counting` is set (operator new uses malloc).
@@ -266,14 +267,9 @@ TEST(Checker, TooManyPairsAreAClearErrorBeforeAnyIsMade) {
     model.bodies.back().name = std::to_string(k);
   }
   model.ignore_pairs.push_back({"0", "1", "adjacent"});
-  try {
-    Checker checker(model, paperSettings());
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "2897 bodies make 4194856 pairs (1 of them ignored); the checker takes at most "
-              "4194304");
-  }
+  EXPECT_EQ(test::inputErrorOf([&] { Checker checker(model, paperSettings()); }),
+            "2897 bodies make 4194856 pairs (1 of them ignored); the checker takes at most "
+            "4194304");
 }
 
 // Returns the number of approved cycles.
