@@ -194,6 +194,20 @@ TEST_F(FitCli, MeshOutNeverWritesOverAMeshOfTheUrdf) {
   EXPECT_EQ(test::readBytes(mesh.string()), before);
 }
 
+// An -o that cannot be written is found before the fit, not after minutes of it, and the meshes
+// of --mesh-out are not written either: the outputs land together or not at all.
+TEST_F(FitCli, AnOutputThatCannotBeWrittenIsFoundBeforeTheFitAndLeavesNoMeshes) {
+  const std::string good = (ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj").string();
+  const fs::path model = dir_ / "missing" / "m.json";
+  const test::ChildResult r =
+      run({good, "--restarts", "100000", "--mesh-out", (dir_ / "meshes").string(), "-o",
+           model.string()});  // 100,000 restarts: minutes, were the fit run
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "ssch-fit: " + model.string() + ": cannot write the file: No such file or directory\n");
+  EXPECT_TRUE(fs::is_empty(dir_ / "meshes"));
+}
+
 // A --mesh-out folder that cannot be made is found before the fit, in one line.
 TEST_F(FitCli, AMeshOutFolderThatCannotBeMadeIsRefusedBeforeTheFit) {
   const std::string good = (ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj").string();

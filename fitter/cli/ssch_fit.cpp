@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "ssch/atomic_file.hpp"
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/fit_bodies.hpp"
 #include "ssch/fit/fit_config.hpp"
@@ -281,6 +282,9 @@ int run(const Settings& settings) {
     plan.points.push_back(fit::prepareBody(body.vertices, context));
   }
   if (!settings.mesh_out.empty()) ssch::cli::createFolder(settings.mesh_out);  // before the fit
+  // And every output path is checked before the fit, which takes minutes: a folder that does not
+  // exist is found now.
+  for (const ssch::cli::NamedPath& output : outputs) OutputFiles::probe(output.path);
   for (const std::string& warning : plan.warnings) {
     std::cerr << cli::errorLine("ssch-fit", "warning: " + warning);
   }
@@ -345,10 +349,15 @@ int run(const Settings& settings) {
   if (!settings.timings) {
     for (Body& body : model.bodies) body.fit.erase("seconds");
   }
+  // The meshes and the model land together, or none of them does (atomic_file.hpp).
+  OutputFiles written;
   for (std::size_t i = 0; i < mesh_files.size(); ++i) {
-    exportMeshes({{bodies[i].name, supportMesh(bodies[i].body.shape.view())}}, mesh_files[i]);
+    written.stage(mesh_files[i],
+                  meshFileContent({{bodies[i].name, supportMesh(bodies[i].body.shape.view())}},
+                                  mesh_files[i]));
   }
-  writeModel(model, settings.output);
+  written.stage(settings.output, modelToJson(model));
+  written.commit();
   if (!settings.quiet) {
     printSummary(bodies, fit_seconds);
     std::printf("wrote %s (%zu bodies", settings.output.c_str(), bodies.size());
