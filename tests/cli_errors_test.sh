@@ -74,6 +74,17 @@ if [ -n "$(find "$work/several" -type f)" ]; then
   failures=$((failures + 1))
 fi
 
+# The summary and the decision are output too: lost on a full disk, they are an error.
+if [ -c /dev/full ]; then
+  cases=$((cases + 1))
+  "$check" "$model" --q "$zeros" > /dev/full 2> "$work/stderr"
+  code=$?
+  if [ "$code" -ne 2 ] || ! grep -qF "ssch-check: standard output: cannot write: No space left on device" "$work/stderr"; then
+    echo "FAIL stdout full: exit $code, $(head -c 300 "$work/stderr")"
+    failures=$((failures + 1))
+  fi
+fi
+
 # A subnormal number is a number (std::stod refused 1e-310 as "not a finite number").
 cases=$((cases + 1))
 if ! "$check" "$model" --q "1e-310,${zeros#0,}" --latency 1e-320 --quiet 2> "$work/stderr"; then

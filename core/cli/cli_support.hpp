@@ -4,9 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -179,7 +182,15 @@ inline int parseCommandLine(CLI::App& app, int argc, char** argv, const char* pr
 template <class Work>
 int exitCodeOf(const char* program, Work&& work) {
   try {
-    return work();
+    const int code = work();
+    // The summary and the decision are the run's output too: on a full disk or /dev/full they
+    // were lost with exit code 0.
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::cerr << errorLine(program,
+                             std::string("standard output: cannot write: ") + std::strerror(errno));
+      return 2;
+    }
+    return code;
   } catch (const InputError& e) {
     std::cerr << errorLine(program, e.what());
     return 2;

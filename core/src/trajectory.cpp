@@ -25,6 +25,17 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   return cells;
 }
 
+/// Lines that end in CR alone (classic Mac OS) read as one line with CRs inside: its header
+/// named a column 'j2\r0' that is not a joint.
+void refuseBareCarriageReturn(const std::string& line, const std::string& where) {
+  const std::size_t cr = line.find('\r');
+  if (cr != std::string::npos && cr + 1 != line.size()) {
+    throw InputError(where +
+                     ": a carriage return inside the line (lines must end in LF or CRLF, not CR "
+                     "alone)");
+  }
+}
+
 double parseNumber(const std::string& cell, const std::string& where) {
   const std::optional<double> value = parseDouble(cell);
   if (!value) throw InputError(where + ": expected a number, got '" + excerpt(cell) + "'");
@@ -48,6 +59,7 @@ Trajectory parseTrajectory(const std::string& text, const std::string& source,
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
     ++line_number;
+    refuseBareCarriageReturn(line, at(line_number));
     if (line.find_first_not_of(" \t\r") != std::string::npos) header = splitCsvLine(line);
   }
   if (header.empty())
@@ -87,6 +99,7 @@ Trajectory parseTrajectory(const std::string& text, const std::string& source,
   trajectory.velocities_given = all_velocities;
   while (std::getline(in, line)) {
     ++line_number;
+    refuseBareCarriageReturn(line, at(line_number));
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> cells = splitCsvLine(line);
     if (cells.size() != header.size()) {
