@@ -2,6 +2,7 @@
 // model that ssch::readModel accepts, the mesh output, and usage errors (exit code 2, one line on
 // stderr, nothing written).
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -205,7 +206,30 @@ TEST_F(FitCli, AnOutputThatCannotBeWrittenIsFoundBeforeTheFitAndLeavesNoMeshes) 
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err,
             "ssch-fit: " + model.string() + ": cannot write the file: No such file or directory\n");
-  EXPECT_TRUE(fs::is_empty(dir_ / "meshes"));
+  EXPECT_FALSE(fs::exists(dir_ / "meshes"));  // -o is checked before the folder is made
+  // The --mesh-out folder is an output too: it was made where the model was to go.
+  const test::ChildResult same =
+      run({good, "--mesh-out", (dir_ / "m.json").string(), "-o", (dir_ / "m.json").string()});
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_EQ(same.err, "ssch-fit: " + (dir_ / "m.json").string() +
+                          ": given as the output of both -o and --mesh-out\n");
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
+// A file-size limit (ulimit -f) killed ssch-fit with SIGXFSZ in the middle of the write and left
+// the temporary file; now the write fails, in one line, and leaves nothing.
+TEST_F(FitCli, AFileSizeLimitIsAnErrorLineAndLeavesNoTemporaryFile) {
+  const std::string good = (ssch::test::sourceDir() / "data/humanoid/meshes/hand.obj").string();
+  const fs::path model = dir_ / "m.json";
+  rlimit saved{};
+  getrlimit(RLIMIT_FSIZE, &saved);
+  const rlimit small{1024, saved.rlim_max};  // the model is larger; the child inherits the limit
+  setrlimit(RLIMIT_FSIZE, &small);
+  const test::ChildResult r = run({good, "--restarts", "10", "--quiet", "-o", model.string()});
+  setrlimit(RLIMIT_FSIZE, &saved);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "ssch-fit: " + model.string() + ": cannot write the file: File too large\n");
+  EXPECT_TRUE(fs::is_empty(dir_.path()));
 }
 
 // A --mesh-out folder that cannot be made is found before the fit, in one line.

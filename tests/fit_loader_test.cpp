@@ -409,6 +409,17 @@ TEST_F(FitLoader, BadInputGivesOneLineErrorsNamingTheFile) {
       write("same.stl", binaryStl({{1, 2, 3, 1, 2, 3, 1, 2, 3}, {1, 2, 3, 1, 2, 3, 1, 2, 3}})),
       "degenerate");
   expectOneLineError(write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"), "no triangles");
+  // assimp quotes an STL it cannot parse from the bad number to the end of the file: 5 MB of it
+  // became one error line. The line quotes at most 200 bytes of assimp's message.
+  std::string big = "solid s\nfacet normal 0 0 1\nouter loop\nvertex abc 0 0\n";
+  while (big.size() < 200000) big += "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  const fs::path big_file = write("big.stl", big + "endsolid s\n");
+  try {
+    (void)loadMesh(big_file);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_LT(std::string(e.what()).size(), big_file.string().size() + 300) << e.what();
+  }
 }
 
 // assimp repairs these and only logs it (mesh_loader.cpp, ImportLog): each must be an error.

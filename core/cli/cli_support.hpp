@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -181,6 +182,10 @@ inline int parseCommandLine(CLI::App& app, int argc, char** argv, const char* pr
 /// input (InputError) is 2, anything else 1 (a failure that is not the input's fault).
 template <class Work>
 int exitCodeOf(const char* program, Work&& work) {
+  // A file-size limit (ulimit -f) would kill the process with SIGXFSZ in the middle of a write
+  // and leave the temporary file; ignored, the write fails with EFBIG, which the checked writer
+  // reports in one line, removing the temporary file (atomic_file.hpp).
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     const int code = work();
     // The summary and the decision are the run's output too: on a full disk or /dev/full they

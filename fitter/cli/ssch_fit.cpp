@@ -264,7 +264,10 @@ int run(const Settings& settings) {
   // The mesh files are named after the bodies, so only now can they be checked against the
   // inputs (`ssch-fit meshes/*.obj --mesh-out meshes` would write over the meshes).
   std::vector<std::string> mesh_files;  // one per body, empty without --mesh-out
-  std::vector<ssch::cli::NamedPath> outputs = {{"-o", settings.output}};
+  // The --mesh-out folder itself is an output too: `-o m.json --mesh-out m.json` made a folder
+  // where the model was to go.
+  std::vector<ssch::cli::NamedPath> outputs = {{"-o", settings.output},
+                                               {"--mesh-out", settings.mesh_out}};
   if (!settings.mesh_out.empty()) {
     MeshFileNames file_names;
     for (const fit::BodyInput& body : plan.bodies) {
@@ -281,10 +284,11 @@ int run(const Settings& settings) {
              : body.source;
     plan.points.push_back(fit::prepareBody(body.vertices, context));
   }
-  if (!settings.mesh_out.empty()) ssch::cli::createFolder(settings.mesh_out);  // before the fit
-  // And every output path is checked before the fit, which takes minutes: a folder that does not
-  // exist is found now.
-  for (const ssch::cli::NamedPath& output : outputs) OutputFiles::probe(output.path);
+  // Every output path is checked before the fit, which takes minutes: a folder that does not
+  // exist is found now, -o before the --mesh-out folder is made (a bad -o left it behind).
+  OutputFiles::probe(settings.output);
+  if (!settings.mesh_out.empty()) ssch::cli::createFolder(settings.mesh_out);
+  for (const std::string& file : mesh_files) OutputFiles::probe(file);
   for (const std::string& warning : plan.warnings) {
     std::cerr << cli::errorLine("ssch-fit", "warning: " + warning);
   }
@@ -446,10 +450,10 @@ int main(int argc, char** argv) {
                  "acceleration, deceleration, uncertainty, velocity");
   app.add_option("--acceleration", s.acceleration,
                  "a_max written into every joint (default: none, ssch-check's apply)")
-      ->check(CLI::PositiveNumber);
+      ->check(ssch::cli::finiteAtLeastZero(true));
   app.add_option("--deceleration", s.deceleration,
                  "a_B written into every joint (default: none, ssch-check's apply)")
-      ->check(CLI::PositiveNumber);
+      ->check(ssch::cli::finiteAtLeastZero(true));
   if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-fit"); code >= 0) {
     return code;
   }

@@ -29,6 +29,7 @@
 #include "ssch/fit/heap_memory.hpp"
 #include "ssch/fit/mesh_answer.hpp"
 #include "ssch/input_file.hpp"
+#include "ssch/utf8.hpp"
 
 namespace ssch::fit {
 namespace {
@@ -254,7 +255,8 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
     repair = log.repairMessage();
   }
   if (scene == nullptr) {
-    const std::string why = oneLine(importer.GetErrorString());
+    // assimp quotes what it could not parse up to the end of the file: 5 MB of an STL.
+    const std::string why = excerpt(oneLine(importer.GetErrorString()), 200);
     // assimp catches the std::bad_alloc of the memory budget (loadMesh) and keeps its what().
     if (why.find("bad_alloc") != std::string::npos) throw InputError(outOfMemory(source));
     throw InputError(source + ": cannot read the mesh: " + readerError(importer, source, why));
