@@ -517,7 +517,7 @@ TEST_F(FitUrdf, MeshesReadSideBySideReportInTheOrderOfTheUrdf) {
   for (int parallel : {1, 4}) {
     RobotOptions options;
     options.load.parallel_reads = parallel;
-    options.load.reader_cpu_seconds = 0.2;
+    options.load.reader_cpu_seconds = 2.0;  // the PLY loops; the OBJs take far less, sanitized too
     const RobotInput input = robotInput(loadUrdf(good_file, {{"toypkg", dir_ / "pkg"}}), options);
     ASSERT_EQ(input.bodies.size(), 3u);
     const std::vector<std::string> expected = {
