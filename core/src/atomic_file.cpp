@@ -43,17 +43,6 @@ fs::path followLinks(const fs::path& target) {
   return path;
 }
 
-}  // namespace
-
-OutputFiles::~OutputFiles() {
-  for (const Staged& staged : staged_) {
-    std::error_code ignored;
-    if (!staged.temporary.empty()) fs::remove(staged.temporary, ignored);
-  }
-}
-
-namespace {
-
 /// Where content for `target` goes: the file its links lead to, or (`stream`) the target itself.
 struct Destination {
   fs::path path;
@@ -90,6 +79,13 @@ fs::path temporaryBeside(const fs::path& destination) {
 }
 
 }  // namespace
+
+OutputFiles::~OutputFiles() {
+  for (const Staged& staged : staged_) {
+    std::error_code ignored;
+    if (!staged.temporary.empty()) fs::remove(staged.temporary, ignored);
+  }
+}
 
 void OutputFiles::probe(const fs::path& target) {
   const Destination destination = destinationOf(target);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "ssch/fit/ignore_pairs.hpp"
 #include "ssch/utf8.hpp"
@@ -108,8 +109,9 @@ class ElementVertices {
     for (const UrdfLink& link : robot.links) {
       for (const UrdfGeometry& element : fittedGeometry(link, options).elements) {
         if (element.kind != UrdfGeometry::Kind::kMesh || !element.problem.empty()) continue;
-        if (std::find(keys.begin(), keys.end(), meshKey(element)) != keys.end()) continue;
-        keys.push_back(meshKey(element));
+        std::string key = meshKey(element);
+        if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+        keys.push_back(std::move(key));
         files.push_back(element.file);
       }
     }
@@ -147,18 +149,14 @@ class ElementVertices {
  private:
   const LoadedMesh& mesh(const UrdfGeometry& element, const std::string& where) {
     if (!element.problem.empty()) throw InputError(element.problem);
-    auto it = reads_.find(meshKey(element));
-    if (it == reads_.end()) {  // every mesh is read up front; this only keeps mesh() total
-      it = reads_.emplace(meshKey(element), loadMeshes({&element.file, 1}, options_.load).front())
-               .first;
-    }
-    MeshRead& read = it->second;
+    const std::string key = meshKey(element);
+    const MeshRead& read = reads_.at(key);  // every mesh element's file was read up front
     try {
       if (read.error) std::rethrow_exception(read.error);
     } catch (const InputError& e) {
       throw InputError(where + ": mesh '" + element.filename + "': " + e.what());
     }
-    if (warned_.insert(it->first).second) {
+    if (warned_.insert(key).second) {
       if (std::string warning = ignoredPrimitivesWarning(read.mesh); !warning.empty()) {
         warnings_.push_back(where + ": " + warning);
       }
