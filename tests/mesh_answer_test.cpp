@@ -27,6 +27,7 @@ LoadedMesh sampleMesh() {
   first.node = std::string("root/arm\0tip", 12);  // names are bytes: a NUL stays a byte
   first.mesh = "caf\xc3\xa9";
   first.triangles = 2;
+  first.rounding = std::nextafter(3e-7, 1.0);
   first.vertices = {Vec3(-0.0, 5e-324, std::numeric_limits<double>::max()), Vec3(1.0, -2.5, 0.1),
                     Vec3(std::nextafter(1.0, 2.0), 0.0, -1e300)};
   MeshPart empty_names;
@@ -45,6 +46,7 @@ bool sameBits(const LoadedMesh& a, const LoadedMesh& b) {
     const MeshPart& p = a.parts[k];
     const MeshPart& q = b.parts[k];
     if (p.node != q.node || p.mesh != q.mesh || p.triangles != q.triangles ||
+        std::memcmp(&p.rounding, &q.rounding, sizeof p.rounding) != 0 ||
         p.vertices.size() != q.vertices.size() ||
         std::memcmp(p.vertices.data(), q.vertices.data(), p.vertices.size() * sizeof(Vec3)) != 0) {
       return false;
@@ -89,11 +91,11 @@ TEST(MeshAnswer, EveryShortAnswerAndATrailingByteAreRefused) {
 
 TEST(MeshAnswer, CountsLargerThanTheBytesAreRefusedBeforeAllocating) {
   // Offsets in the sample's answer: 'M', 2 ignored counts, the parts' count at 17; the first part's
-  // node name (8 + 12 bytes) and mesh name (8 + 5) and its triangle count put its vertex count at
-  // 17 + 8 + 20 + 13 + 8 = 66.
+  // node name (8 + 12 bytes) and mesh name (8 + 5), its triangle count and its rounding put its
+  // vertex count at 17 + 8 + 20 + 13 + 8 + 8 = 74.
   const std::string answer = encodeMeshAnswer(sampleMesh());
   constexpr std::size_t kParts = 17;
-  constexpr std::size_t kFirstVertexCount = 66;
+  constexpr std::size_t kFirstVertexCount = 74;
   ASSERT_EQ(answer.substr(kParts + 8 + 8, 8), "root/arm");
   std::uint64_t vertices = 0;
   std::memcpy(&vertices, answer.data() + kFirstVertexCount, sizeof vertices);
@@ -117,6 +119,28 @@ TEST(MeshAnswer, CountsLargerThanTheBytesAreRefusedBeforeAllocating) {
   // A name longer than the answer.
   EXPECT_NE(refusal(withInteger(answer, kParts + 8, std::uint64_t{1} << 40)).find("ends early"),
             std::string::npos);
+}
+
+TEST(MeshAnswer, ARoundingThatIsNoDistanceIsRefused) {
+  const std::string answer = encodeMeshAnswer(sampleMesh());
+  constexpr std::size_t kFirstRounding = 66;
+  double rounding = 0.0;
+  std::memcpy(&rounding, answer.data() + kFirstRounding, sizeof rounding);
+  ASSERT_EQ(rounding, sampleMesh().parts[0].rounding);
+  for (const double bad : {-1e-9, -0.0 - 5e-324, std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    std::string edited = answer;
+    std::memcpy(edited.data() + kFirstRounding, &bad, sizeof bad);
+    EXPECT_NE(refusal(edited).find("rounding bound that is not a finite distance"),
+              std::string::npos)
+        << bad;
+  }
+  // -0 and the largest double are distances.
+  for (const double edge : {-0.0, std::numeric_limits<double>::max()}) {
+    std::string edited = answer;
+    std::memcpy(edited.data() + kFirstRounding, &edge, sizeof edge);
+    EXPECT_EQ(encodeMeshAnswer(decodeMeshAnswer(edited, kSource)), edited) << edge;
+  }
 }
 
 TEST(MeshAnswer, RandomByteEditsDecodeToThemselvesOrAreRefused) {

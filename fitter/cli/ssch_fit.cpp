@@ -229,6 +229,7 @@ Plan meshPlan(const Settings& settings, const fit::FitConfig& config) {
       body.frame = "world";
       body.source = file;
       body.vertices = std::move(piece.vertices);
+      body.rounding = piece.rounding;
       plan.bodies.push_back(std::move(body));
     }
   }
@@ -282,7 +283,7 @@ int run(const Settings& settings) {
     const std::string context =
         urdf ? settings.inputs.front() + ": body '" + body.name + "' (" + body.source + ")"
              : body.source;
-    plan.points.push_back(fit::prepareBody(body.vertices, context));
+    plan.points.push_back(fit::prepareBody(body.vertices, context, body.rounding));
   }
   // Every output path is checked before the fit, which takes minutes: a folder that does not
   // exist is found now, -o before the --mesh-out folder is made (a bad -o left it behind).

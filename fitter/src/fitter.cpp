@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <span>
 #include <stdexcept>
@@ -437,6 +439,12 @@ FittedBody fitFixed(const BodyPoints& body, const CanonicalTargets& canonical,
   if (check.violations > 0 && validateExact(points, radius, body.vertices).violations > 0) {
     throw std::logic_error(source + ": the raised radius still misses a vertex");
   }
+  // The vertices are the file's points as read, rounded (BodyPoints::rounding): every point
+  // within that distance of them is inside once r grows by it, rounded up.
+  stats.input_rounding = body.rounding;
+  if (body.rounding > 0.0) {
+    radius = std::nextafter(radius + body.rounding, std::numeric_limits<double>::infinity());
+  }
 
   stats.points = static_cast<int>(points.size());
   stats.radius = radius;
@@ -550,6 +558,7 @@ nlohmann::json fitJson(const FitStats& s) {
       {"volume_ratio", s.volume_ratio ? nlohmann::json(*s.volume_ratio) : nlohmann::json()},
       {"validated", "exact"},
       {"max_excess", s.max_excess},
+      {"input_rounding", s.input_rounding},
       {"optimizer", s.optimizer},
       {"volume_mode", s.volume_mode},
       {"restarts", s.restarts},

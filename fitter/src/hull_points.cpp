@@ -1,6 +1,7 @@
 #include "ssch/fit/hull_points.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <utility>
 
 #include "ssch/convex_hull.hpp"
@@ -21,7 +22,8 @@ std::vector<Vec3> sortedUnique(std::vector<Vec3> points) {
 
 }  // namespace
 
-BodyPoints prepareBody(std::span<const Vec3> vertices, const std::string& source) {
+BodyPoints prepareBody(std::span<const Vec3> vertices, const std::string& source, double rounding) {
+  if (!(rounding >= 0.0)) throw std::invalid_argument("prepareBody: the rounding must be >= 0");
   if (vertices.empty()) throw InputError(source + ": the mesh has no vertices");
   for (const Vec3& p : vertices) {
     if (!p.allFinite()) throw InputError(source + ": a vertex is not finite");
@@ -29,7 +31,13 @@ BodyPoints prepareBody(std::span<const Vec3> vertices, const std::string& source
       throw InputError(source + ": a vertex coordinate exceeds 1e9 m (wrong unit?)");
     }
   }
+  if (rounding > kMaxCoordinate) {
+    throw InputError(source +
+                     ": the file's numbers are too large for float: reading them may move a "
+                     "vertex by more than 1e9 m");
+  }
   BodyPoints body;
+  body.rounding = rounding;
   body.vertices = sortedUnique({vertices.begin(), vertices.end()});
   if (body.vertices.size() == 1) {
     throw InputError(source + ": the mesh is degenerate (all its vertices are one point)");

@@ -2,14 +2,15 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 namespace ssch::fit {
 namespace {
 
 constexpr std::size_t kIntegerBytes = sizeof(std::uint64_t);
 constexpr std::size_t kVertexBytes = 3 * sizeof(double);
-/// The smallest part: two empty names, the triangle count and a zero vertex count.
-constexpr std::size_t kSmallestPartBytes = 4 * kIntegerBytes;
+/// The smallest part: two empty names, the triangle count, the rounding and a zero vertex count.
+constexpr std::size_t kSmallestPartBytes = 5 * kIntegerBytes;
 
 template <class T>
 void put(std::string& out, const T& value) {
@@ -29,6 +30,15 @@ class AnswerReader {
   std::uint64_t integer() {
     std::uint64_t value;
     std::memcpy(&value, take(kIntegerBytes), kIntegerBytes);
+    return value;
+  }
+  /// A finite number >= 0.
+  double distance() {
+    double value;
+    std::memcpy(&value, take(sizeof value), sizeof value);
+    if (!(value >= 0.0 && value <= std::numeric_limits<double>::max())) {
+      malformed("holds a rounding bound that is not a finite distance");
+    }
     return value;
   }
   std::string text() {
@@ -74,6 +84,7 @@ std::string encodeMeshAnswer(const LoadedMesh& mesh) {
     putString(out, part.node);
     putString(out, part.mesh);
     put<std::uint64_t>(out, part.triangles);
+    put<double>(out, part.rounding);
     put<std::uint64_t>(out, part.vertices.size());
     for (const Vec3& v : part.vertices)
       out.append(reinterpret_cast<const char*>(v.data()), kVertexBytes);
@@ -95,6 +106,7 @@ LoadedMesh decodeMeshAnswer(const std::string& answer, const std::string& source
     part.node = in.text();
     part.mesh = in.text();
     part.triangles = in.integer();
+    part.rounding = in.distance();
     part.vertices.resize(in.count(kVertexBytes));
     for (Vec3& v : part.vertices) std::memcpy(v.data(), in.take(kVertexBytes), kVertexBytes);
   }

@@ -110,9 +110,71 @@ class ImportLog : public Assimp::LogStream {
 struct PendingNode {
   const aiNode* node;
   Eigen::Matrix4d transform;  ///< root frame <- node frame
+  /// The product of the floored magnitudes (flooredMagnitude) of the matrices composed into
+  /// `transform`: what bounds how far assimp's rounding of them can move a vertex (roundingOf).
+  Eigen::Matrix4d magnitude;
+  double relative_error;  ///< e_v + (depth + 1) e_m (below)
   std::string path;
   std::size_t depth;
 };
+
+// How far assimp's float rounding can move a vertex from the point the file's numbers give
+// (MeshPart::rounding). assimp stores every coordinate and matrix entry as ai_real (float in
+// Debian's build) and composes a Collada root transform with its <unit> in ai_real. The file's
+// exact point is X = M_0 ... M_d [v; 1] for the node chain M_0 (root) .. M_d; what we compute is
+// that with each factor replaced by assimp's rounded one. With entrywise relative errors e_v for
+// v and e_m for each M_i, the computed point is off by at most
+//   ((1 + e_v)(1 + e_m)^(d+1) - 1) |M_0| ... |M_d| [|v|; 1]   (|.| entrywise),
+// which for (d + 1) e_m <= 0.02 is at most 1.01 (e_v + (d + 1) e_m) times the same product; the
+// factor 1.01 also covers our double arithmetic (about d 2^-53 relative, far below 0.01 e_m).
+// A number below the smallest normal ai_real loses relative precision (a subnormal, or 0): its
+// magnitude is floored at that smallest normal, which makes the absolute error of a few
+// subnormal ulps relative again.
+
+/// The unit roundoff of ai_real: 2^-24 for float.
+constexpr double kAiRealRoundoff = std::numeric_limits<ai_real>::epsilon() / 2.0;
+/// e_v: a coordinate parsed from text. assimp's fast_atoreal_move (fast_atof.h, 5.2) rounds the
+/// integer part to ai_real, the fraction (computed in double) to ai_real, their sum, and for an
+/// exponent 10^e in ai_real and the product: at most 5 roundings; 8 leaves room. A binary float
+/// is exact.
+constexpr double kCoordinateError = 8.0 * kAiRealRoundoff;
+/// ... and it reads at most 15 digits after the point, so a coordinate may also be off by
+/// 1e-15 in the file's unit (1e-15 of the mantissa, for numbers written with an exponent; a
+/// number written as 0.000000000000000123e20 is not covered).
+constexpr double kFractionDigitsError = 1e-15;
+/// e_m: one node's matrix. Its entries are parsed (a Collada <matrix>, a glTF node), and the root
+/// may be multiplied by the <unit> scale, itself parsed: about 13 roundings. A Collada node made
+/// of <translate>/<rotate>/<scale> elements is their product, computed by assimp in ai_real with
+/// sines and cosines: 64 covers a few such elements; a longer stack in one node can exceed it.
+constexpr double kNodeMatrixError = 64.0 * kAiRealRoundoff;
+constexpr double kSmallestNormal = std::numeric_limits<ai_real>::min();
+static_assert((kMaxNodeDepth + 1) * kNodeMatrixError <= 0.02, "the factor 1.01 above");
+
+/// Whether the format has node transforms in the file. STL, OBJ, PLY and OFF have none: their
+/// readers make the nodes, with identity matrices, which are exact (e_m = 0).
+bool formatHasTransforms(const std::string& source) {
+  const std::string extension = lowerExtension(source);
+  return extension != ".stl" && extension != ".obj" && extension != ".ply" && extension != ".off";
+}
+
+/// e_v + (d + 1) e_m for the node at `depth`.
+double relativeError(std::size_t depth, bool transforms_in_file) {
+  return kCoordinateError +
+         (transforms_in_file ? static_cast<double>(depth + 1) * kNodeMatrixError : 0.0);
+}
+
+Eigen::Matrix4d flooredMagnitude(const Eigen::Matrix4d& m) {
+  return m.cwiseAbs().cwiseMax(kSmallestNormal);
+}
+
+/// The bound above for one vertex v (as assimp holds it) under the chain `at`.
+double roundingOf(const aiVector3D& v, const PendingNode& at) {
+  auto magnitude = [](ai_real x) {
+    return std::max<double>(std::abs(x), kSmallestNormal) + kFractionDigitsError;
+  };
+  const Eigen::Vector4d point(magnitude(v.x), magnitude(v.y), magnitude(v.z), 1.0);
+  return 1.01 * at.relative_error * (at.magnitude * point).head<3>().norm();
+}
 
 /// The distinct positions among a mesh's vertices. A binary STL (and assimp's OBJ reader) repeats
 /// each corner once per triangle, 6 times on a closed surface, and each copy cost a transform, 24
@@ -201,6 +263,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
                          "' is not finite");
       }
       part.vertices.push_back(p);
+      part.rounding = std::max(part.rounding, roundingOf(v, at));
     }
   }
   if (part.triangles > 0) out.parts.push_back(std::move(part));
@@ -269,7 +332,10 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   LoadedMesh out;
   out.source = source;
   std::vector<PendingNode> stack;
-  stack.push_back({scene->mRootNode, toEigen(scene->mRootNode->mTransformation),
+  const bool transforms_in_file = formatHasTransforms(source);
+  const Eigen::Matrix4d root = toEigen(scene->mRootNode->mTransformation);
+  stack.push_back({scene->mRootNode, root, flooredMagnitude(root),
+                   relativeError(0, transforms_in_file),
                    std::string(scene->mRootNode->mName.C_Str()), 0});
   std::size_t visited = 0;
   while (!stack.empty()) {
@@ -289,7 +355,9 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
     for (unsigned k = at.node->mNumChildren; k-- > 0;) {
       const aiNode* child = at.node->mChildren[k];
       if (child == nullptr) continue;
-      stack.push_back({child, at.transform * toEigen(child->mTransformation),
+      const Eigen::Matrix4d local = toEigen(child->mTransformation);
+      stack.push_back({child, at.transform * local, at.magnitude * flooredMagnitude(local),
+                       relativeError(at.depth + 1, transforms_in_file),
                        at.path + "/" + child->mName.C_Str(), at.depth + 1});
     }
   }

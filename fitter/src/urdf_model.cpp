@@ -18,7 +18,25 @@ namespace {
 struct LinkPlace {
   std::string frame;
   Pose pose = Pose::Identity();
+  int fixed_joints = 0;  ///< how many fixed joint origins `pose` composes
+  double reach = 0.0;    ///< the sum of their translations' lengths
 };
+
+/// How far `transforms` rigid transforms (or scales) applied in double, one after the other, may
+/// move a point from where the exact transforms of the URDF's numbers put it, when the point and
+/// the translations are at most `lengths` long in all: the rotation from rpy (a few ulps of its
+/// sines and cosines), the product and the translation each cost a few 2^-53 of those lengths;
+/// 2^-48 = 32 x 2^-53 a transform leaves room for all of them.
+double transformRounding(int transforms, double lengths) {
+  return 0x1p-48 * transforms * lengths;
+}
+
+/// The largest |v| of `vertices`.
+double largestNorm(const std::vector<Vec3>& vertices) {
+  double largest = 0.0;
+  for (const Vec3& v : vertices) largest = std::max(largest, v.norm());
+  return largest;
+}
 
 nlohmann::json originJson(const Origin& origin) {
   return {{"xyz", {origin.xyz.x(), origin.xyz.y(), origin.xyz.z()}},
@@ -47,9 +65,10 @@ std::map<std::string, LinkPlace> buildFrames(const UrdfRobot& robot, const Robot
       const LinkPlace& parent = place.at(link);
       const Pose pose = parent.pose * joint->origin;
       if (joint->type == "fixed") {
-        place[joint->child] = {parent.frame, pose};
+        place[joint->child] = {parent.frame, pose, parent.fixed_joints + 1,
+                               parent.reach + joint->origin.translation().norm()};
       } else {
-        place[joint->child] = {joint->child, Pose::Identity()};
+        place[joint->child] = {joint->child, Pose::Identity(), 0, 0.0};
         Frame frame;
         frame.name = joint->child;
         frame.parent = parent.frame;
@@ -138,9 +157,15 @@ class ElementVertices {
         out.push_back({base, sphereVertices(element.radius, options_.primitive_tolerance)});
         break;
     }
+    // The reader's rounding grows with the scale (the rotation keeps lengths, to 2^-52); then
+    // the scale and the origin round (BodyInput::rounding).
     const Eigen::DiagonalMatrix<double, 3> scale(element.scale);
     for (MeshPiece& piece : out) {
-      for (Vec3& v : piece.vertices) v = element.origin * (scale * v);
+      for (Vec3& v : piece.vertices) v = scale * v;
+      const double lengths = largestNorm(piece.vertices) + element.origin.translation().norm();
+      piece.rounding = (1.0 + 0x1p-40) * element.scale.maxCoeff() * piece.rounding +
+                       transformRounding(2, lengths);
+      for (Vec3& v : piece.vertices) v = element.origin * v;
     }
     if (out.size() == 1) out.front().name = base;
     return out;
@@ -233,15 +258,19 @@ RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
       const std::string element_where =
           where + (visual ? " visual " : " collision ") + std::to_string(k);
       for (MeshPiece& piece : vertices.pieces(element, element_where, base)) {
+        const double rounding =
+            piece.rounding +
+            transformRounding(at.fixed_joints, largestNorm(piece.vertices) + at.reach);
         for (Vec3& v : piece.vertices) v = at.pose * v;
         if (options.split == SplitMode::kLink && !bodies.empty()) {
           BodyInput& body = bodies.front();
           body.source += " + " + element.describe();
           body.vertices.insert(body.vertices.end(), piece.vertices.begin(), piece.vertices.end());
+          body.rounding = std::max(body.rounding, rounding);
           continue;
         }
-        bodies.push_back(
-            {piece.name, at.frame, element.describe(), std::move(piece.vertices), record});
+        bodies.push_back({piece.name, at.frame, element.describe(), std::move(piece.vertices),
+                          rounding, record});
       }
     }
     for (BodyInput& body : bodies) out.bodies.push_back(std::move(body));

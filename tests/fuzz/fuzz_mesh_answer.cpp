@@ -6,6 +6,7 @@
 //    skipped, invented or read twice);
 //  - have cost at most a few times its size: every part and vertex the decoder allocated is
 //    backed by bytes of the answer (the check before the allocation).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -27,7 +28,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const ssch::fit::MeshPart& part : mesh.parts) {
     vertex_bytes += part.vertices.size() * sizeof(ssch::Vec3);
   }
-  // A part takes at least its two name lengths, its triangle count and its vertex count.
-  SSCH_FUZZ_CHECK(mesh.parts.size() * 4 * sizeof(std::uint64_t) <= size && vertex_bytes <= size);
+  // A part takes at least its two name lengths, its triangle count, its rounding and its vertex
+  // count; the rounding is a distance.
+  SSCH_FUZZ_CHECK(mesh.parts.size() * 5 * sizeof(std::uint64_t) <= size && vertex_bytes <= size);
+  for (const ssch::fit::MeshPart& part : mesh.parts) {
+    SSCH_FUZZ_CHECK(part.rounding >= 0.0 && std::isfinite(part.rounding));
+  }
   return 0;
 }

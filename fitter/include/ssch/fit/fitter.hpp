@@ -102,7 +102,9 @@ struct FitStats {
   double initial_volume = 0.0;         ///< of the best random guess
   std::size_t violations = 0;          ///< vertices the exact validation found outside
   double max_excess = 0.0;             ///< by how much r was raised (validation.hpp)
-  int restarts = 0;                    ///< 0 when the hull has at most n vertices
+  /// and by how much more after that: BodyPoints::rounding
+  double input_rounding = 0.0;
+  int restarts = 0;  ///< 0 when the hull has at most n vertices
   std::uint64_t seed = 0;
   std::string optimizer = "slp";      ///< optimizerName
   std::string volume_mode = "exact";  ///< what it minimised: "exact" or "support-grid"
@@ -135,8 +137,9 @@ void applyPointsSpec(const std::string& spec, FitOptions& options);
 
 /// Fits one body (at options.points, or as options.points_auto chooses). With at most n hull
 /// vertices the SSCH is the hull itself (r from eq. 34, 0 up to rounding), without restarts or SLP.
-/// The result is validated exactly: it contains every vertex of `body`. Bit-identical for any
-/// `options.threads`.
+/// The result is validated exactly: it contains every vertex of `body`; then its radius grows by
+/// body.rounding, so that it contains every point within that distance of a vertex (the file's
+/// own numbers, which the reader rounded). Bit-identical for any `options.threads`.
 FittedBody fitBody(const BodyPoints& body, const std::string& source, const FitOptions& options,
                    const FitProgress& progress = {});
 

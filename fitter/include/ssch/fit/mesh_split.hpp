@@ -21,6 +21,7 @@ std::optional<SplitMode> parseSplitMode(const std::string& text);
 struct MeshPiece {
   std::string name;  ///< `base`, or `base`_NODE (kNode), or `base`_NODE_MESH (kMesh)
   std::vector<Vec3> vertices;
+  double rounding = 0.0;  ///< the largest MeshPart::rounding of its parts
 };
 
 /// The pieces of `mesh` for `mode` (kLink and kFile: one piece named `base`). NODE is the last

@@ -47,6 +47,10 @@ struct BodyInput {
   std::string frame;
   std::string source;          ///< what it was made of, " + "-joined element descriptions
   std::vector<Vec3> vertices;  ///< in `frame`
+  /// How far a vertex may lie from the point the URDF and its mesh files give (BodyPoints::
+  /// rounding): the mesh reader's rounding (MeshPiece::rounding), scaled, and that of the
+  /// transforms into `frame`.
+  double rounding = 0.0;
   /// Recorded in the body's fit block beside the fitter's statistics: "link", "geometry"
   /// (collision or visual) and "link_origin" {"xyz", "rpy"}, the link frame's pose in `frame`.
   nlohmann::json record;
