@@ -42,6 +42,7 @@ add_library(ssch_fit
   src/heap_memory.cpp
   src/fitter.cpp
   src/mesh_split.cpp
+  src/mesh_text_check.cpp
   src/primitive_mesh.cpp
   src/urdf_loader.cpp
   src/fit_config.cpp

@@ -112,6 +112,7 @@ set_target_properties(lpsolve_builtin_blas_test PROPERTIES
 target_link_options(lpsolve_builtin_blas_test PRIVATE "LINKER:--disable-new-dtags")
 ssch_add_test(fit_loader_test LABEL threads ssch::fit assimp::assimp)
 ssch_add_test(mesh_answer_test ssch::fit)
+ssch_add_test(mesh_text_check_test ssch::fit)
 ssch_add_test(fit_primitive_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_input_rounding_test ssch::fit CGAL::CGAL)
 ssch_add_test(fit_urdf_test ssch::fit)

@@ -28,6 +28,7 @@
 #include "ssch/fit/child_process.hpp"
 #include "ssch/fit/heap_memory.hpp"
 #include "ssch/fit/mesh_answer.hpp"
+#include "ssch/fit/mesh_text_check.hpp"
 #include "ssch/input_file.hpp"
 #include "ssch/utf8.hpp"
 
@@ -135,9 +136,9 @@ struct PendingNode {
 constexpr double kAiRealRoundoff = std::numeric_limits<ai_real>::epsilon() / 2.0;
 /// e_v: a coordinate parsed from text. assimp's fast_atoreal_move (fast_atof.h, 5.2) rounds the
 /// integer part to ai_real, the fraction (computed in double) to ai_real, their sum, and for an
-/// exponent 10^e in ai_real and the product: at most 5 roundings; 8 leaves room. A binary float
-/// is exact.
-constexpr double kCoordinateError = 8.0 * kAiRealRoundoff;
+/// exponent 10^e in ai_real and the product: at most 5 roundings. An OBJ vertex with a 4th
+/// number w is divided by it (x / w, both parsed): 11. 16 leaves room. A binary float is exact.
+constexpr double kCoordinateError = 16.0 * kAiRealRoundoff;
 /// ... and it reads at most 15 digits after the point, so a coordinate may also be off by
 /// 1e-15 in the file's unit (1e-15 of the mantissa, for numbers written with an exponent; a
 /// number written as 0.000000000000000123e20 is not covered).
@@ -310,6 +311,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
   // No post-processing: the fit needs only the vertices that faces use, and assimp's own
   // triangulation asserts (aborting the process) on the empty faces of a truncated OFF file.
+  checkMeshText(source, source);
   const aiScene* scene = nullptr;
   std::string repair;
   {

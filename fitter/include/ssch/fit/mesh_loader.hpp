@@ -63,8 +63,8 @@ struct MeshPart {
   /// How far any of `vertices` may lie from the point the file's numbers give, in metres: assimp
   /// holds coordinates and transforms in float, so "0.1" is read as 0.100000001490116... A fit
   /// that contains `vertices` contains the file's points once its radius grows by this
-  /// (BodyPoints::rounding). The bound, derived in mesh_loader.cpp, is 8 float roundings of the
-  /// vertex's coordinates (about 5e-7 x its distance from the origin) in formats without node
+  /// (BodyPoints::rounding). The bound, derived in mesh_loader.cpp, is 16 float roundings of the
+  /// vertex's coordinates (about 1e-6 x its distance from the origin) in formats without node
   /// transforms (STL, OBJ, PLY, OFF), plus 64 per node level in formats with them.
   double rounding = 0.0;
 };

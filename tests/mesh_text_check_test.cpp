@@ -1,0 +1,136 @@
+// The checks of text meshes before assimp reads them (mesh_text_check.hpp): files assimp read as
+// other geometry are refused with the line, good files of every accepted spelling pass, and
+// through loadMesh the refusal is the loader's error.
+#include "ssch/fit/mesh_text_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "ssch/fit/mesh_loader.hpp"
+#include "support/scratch_dir.hpp"
+
+namespace ssch::fit {
+namespace {
+
+class MeshTextCheck : public ::testing::Test {
+ protected:
+  /// The error checkMeshText gives for `text` in a file called `name`, or "" if it passes.
+  std::string error(const std::string& name, const std::string& text) {
+    const std::filesystem::path file = dir_.write(name, text);
+    try {
+      checkMeshText(file, name);
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(name + ": ", 0), 0u) << e.what();
+      return e.what();
+    }
+    return {};
+  }
+
+  test::ScratchDir dir_{"mesh_text_check_test"};
+};
+
+constexpr const char* kFaces = "f 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n";
+
+TEST_F(MeshTextCheck, ObjVertexLinesOfEveryAcceptedSpellingPass) {
+  EXPECT_EQ(error("a.obj", std::string("# comment\nv 0 0 0\nv 1 0 0 1\nv 0 1 0 0.5 0.5 0.5\n"
+                                       "v +.5 -1,5e-3 2E+2 # trailing comment\nvn 0 0\nvt 0\n") +
+                               kFaces),
+            "");
+  EXPECT_EQ(error("b.obj", "v 0 0 nan\nv INF -Infinity 1\no x\n"),
+            "");  // refused later: not finite
+  EXPECT_EQ(error("c.obj", "v\t0\t0\t0\r\nv 1 0 0\r\n"), "");
+}
+
+TEST_F(MeshTextCheck, ObjVertexLinesThatShiftTheIndicesAreRefused) {
+  EXPECT_EQ(error("w.obj", std::string("v 0 0 0\nv 1 0 0\nv abc 1 0\n") + kFaces),
+            "w.obj: line 3: a vertex coordinate is not a number: 'abc'");
+  EXPECT_EQ(error("two.obj", "v 0 0 0\nv 0 1\n"),
+            "two.obj: line 2: a vertex needs 3, 4 (x y z w) or 6 (x y z r g b) numbers, this one "
+            "has 2");
+  EXPECT_NE(error("five.obj", "v 0 0 0 1 1\n").find("this one has 5"), std::string::npos);
+  EXPECT_NE(error("none.obj", "v\n").find("this one has 0"), std::string::npos);
+  for (const char* bad : {"1e", "0x1p3", "1..2", "1.2.3", "--1", ".", "e5", "1e+", "nanx"}) {
+    EXPECT_NE(error("n.obj", std::string("v 0 0 ") + bad + "\n").find("is not a number"),
+              std::string::npos)
+        << bad;
+  }
+}
+
+constexpr const char* kPlyHeader =
+    "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\nproperty float x\n"
+    "property float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+    "end_header\n";
+
+TEST_F(MeshTextCheck, AsciiPlyMustHoldWhatItsHeaderDeclares) {
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  EXPECT_EQ(error("good.ply", kPlyHeader + vertices + "3 0 1 2\n\n4 0 1 2 3\n"), "");
+  EXPECT_EQ(error("short.ply", kPlyHeader + vertices + "3 0 1 2\n"),
+            "short.ply: the file ends after 1 of the 2 'face' lines its header declares "
+            "(truncated?)");
+  EXPECT_EQ(error("long.ply", kPlyHeader + vertices + "3 0 1 2\n3 0 1 3\n3 0 2 3\n"),
+            "long.ply: line 17: more data than the header declares");
+  EXPECT_EQ(error("list.ply", kPlyHeader + vertices + "3 0 1 2\n3 0 1\n"),
+            "list.ply: line 16: 'face' 2 of 2 needs 4 numbers, the line has 3");
+  EXPECT_EQ(error("count.ply", kPlyHeader + vertices + "3 0 1 2\nx 0 1 2\n"),
+            "count.ply: line 16: a list length is not a count: 'x'");
+  EXPECT_EQ(error("word.ply", kPlyHeader + std::string("0 0 0\n1 zero 0\n")),
+            "word.ply: line 12: not a number: 'zero'");
+  EXPECT_NE(error("bad-count.ply", "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n")
+                .find("element 'vertex' has no count: '-3'"),
+            std::string::npos);
+}
+
+TEST_F(MeshTextCheck, BinaryPlyIsLeftToAssimp) {
+  EXPECT_EQ(error("b.ply",
+                  "ply\nformat binary_little_endian 1.0\nelement vertex 9\nproperty float x\n"
+                  "end_header\n\x01\x02"),
+            "");
+}
+
+constexpr const char* kFacet =
+    "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n "
+    "endloop\nendfacet\n";
+
+TEST_F(MeshTextCheck, AsciiStlMustEndWithEndsolidAndHoldThreeNumbersAVertex) {
+  EXPECT_EQ(error("good.stl", std::string("solid a\n") + kFacet + "endsolid a\n\n"), "");
+  EXPECT_EQ(error("two.stl", std::string("solid a\n") + kFacet + "endsolid a\nsolid b\n" + kFacet +
+                                 "endsolid\n"),
+            "");
+  EXPECT_EQ(error("cut.stl", std::string("solid a\n") + kFacet),
+            "cut.stl: the ASCII STL ends without 'endsolid' (truncated?)");
+  EXPECT_EQ(error("v.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n"),
+            "v.stl: line 4: a vertex needs 3 numbers, this one has 2");
+  EXPECT_EQ(error("w.stl", "solid a\nvertex 0 0 one\nendsolid\n"),
+            "w.stl: line 2: a vertex coordinate is not a number: 'one'");
+}
+
+TEST_F(MeshTextCheck, BinaryStlIsLeftToAssimpEvenWithASolidHeader) {
+  std::string binary = "solid but binary";
+  binary.resize(80, ' ');
+  binary += std::string("\x01\0\0\0", 4);  // one triangle
+  binary += std::string(50, '\0');
+  ASSERT_EQ(binary.size(), 134u);
+  EXPECT_EQ(error("b.stl", binary), "");
+}
+
+TEST_F(MeshTextCheck, OtherFormatsPass) {
+  EXPECT_EQ(error("x.off", "v abc\n"), "");
+  EXPECT_EQ(error("x.dae", "v abc\n"), "");
+}
+
+TEST_F(MeshTextCheck, LoadMeshRefusesWhatTheCheckRefuses) {
+  const std::filesystem::path file =
+      dir_.write("w.obj", std::string("v 0 0 0\nv 1 0 0\nv abc 1 0\nv 0 1 0\nv 0 0 1\n") + kFaces);
+  try {
+    loadMesh(file);
+    FAIL() << "the shifted OBJ was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() +
+                                         ": line 3: a vertex coordinate is not a "
+                                         "number: 'abc'");
+  }
+}
+
+}  // namespace
+}  // namespace ssch::fit
