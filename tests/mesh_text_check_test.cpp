@@ -114,9 +114,33 @@ TEST_F(MeshTextCheck, BinaryStlIsLeftToAssimpEvenWithASolidHeader) {
   EXPECT_EQ(error("b.stl", binary), "");
 }
 
+TEST_F(MeshTextCheck, ColladaUnitsMustBePositiveNumbersOfMetres) {
+  auto dae = [](const std::string& unit) {
+    return "<?xml version=\"1.0\"?>\n<COLLADA>\n<asset>" + unit +
+           "<up_axis>Z_UP</up_axis></asset>\n</COLLADA>\n";
+  };
+  EXPECT_EQ(error("mm.dae", dae("<unit name=\"millimeter\" meter=\"0.001\"/>")), "");
+  EXPECT_EQ(error("quotes.dae", dae("<unit meter='1E-2' name='cm'></unit>")), "");
+  EXPECT_EQ(error("default.dae", dae("<unit name=\"meter\"/>")), "");
+  EXPECT_EQ(error("units.dae", dae("<units meter=\"-1\"/>")), "");  // not a <unit> tag
+  EXPECT_EQ(error("neg.dae", dae("<unit name=\"x\" meter=\"-0.001\"/>")),
+            "neg.dae: line 3: <unit meter='-0.001'>: the unit must be a positive number of metres");
+  EXPECT_NE(error("zero.dae", dae("<unit meter=\"0\"/>")).find("meter='0'"), std::string::npos);
+  EXPECT_NE(error("word.dae", dae("<unit meter=\"abc\"/>")).find("meter='abc'"), std::string::npos);
+  EXPECT_NE(error("inf.dae", dae("<unit meter=\"inf\"/>")).find("meter='inf'"), std::string::npos);
+  EXPECT_NE(error("huge.dae", dae("<unit meter=\"1e999\"/>")).find("meter='1e999'"),
+            std::string::npos);
+  // A tag over several lines, and the first of two on a line.
+  EXPECT_EQ(error("lines.dae", "<COLLADA><asset><unit\n  name=\"x\"\n  meter = \"-2\"\n/>"),
+            "lines.dae: line 4: <unit meter='-2'>: the unit must be a positive number of metres");
+  EXPECT_NE(error("two.dae", "<unit meter=\"1\"/><unit meter=\"-1\"/>").find("meter='-1'"),
+            std::string::npos);
+}
+
 TEST_F(MeshTextCheck, OtherFormatsPass) {
   EXPECT_EQ(error("x.off", "v abc\n"), "");
   EXPECT_EQ(error("x.dae", "v abc\n"), "");
+  EXPECT_EQ(error("x.gltf", "<unit meter=\"-1\"/>"), "");
 }
 
 TEST_F(MeshTextCheck, LoadMeshRefusesWhatTheCheckRefuses) {

@@ -2,7 +2,9 @@
 
 #include <cctype>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -52,7 +54,7 @@ bool isNumber(std::string_view t) {
 }
 
 bool isSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
 
 std::vector<std::string_view> words(std::string_view line) {
@@ -248,6 +250,66 @@ void checkAsciiStl(const std::filesystem::path& file, const std::string& source)
   }
 }
 
+/// The value of attribute `name` in the tag text `tag` (quoted with " or '), if it is there.
+std::optional<std::string_view> attribute(std::string_view tag, std::string_view name) {
+  for (std::size_t at = tag.find(name); at != std::string_view::npos; at = tag.find(name, at + 1)) {
+    if (at == 0 || !isSpace(tag[at - 1])) continue;
+    std::size_t i = at + name.size();
+    while (i < tag.size() && isSpace(tag[i])) ++i;
+    if (i >= tag.size() || tag[i] != '=') continue;
+    ++i;
+    while (i < tag.size() && isSpace(tag[i])) ++i;
+    if (i >= tag.size() || (tag[i] != '"' && tag[i] != '\'')) continue;
+    const std::size_t end = tag.find(tag[i], i + 1);
+    if (end == std::string_view::npos) return std::nullopt;
+    return tag.substr(i + 1, end - i - 1);
+  }
+  return std::nullopt;
+}
+
+/// Every Collada <unit meter="..."> must be a positive, finite number: assimp scales the scene by
+/// it, and read -0.001 as a point reflection (a mirrored body) and "abc" as 1.
+void checkColladaUnits(const std::filesystem::path& file, const std::string& source) {
+  constexpr std::size_t kLongestTag = 4096;  // a <unit> tag longer than this is not looked at
+  Lines lines(file, source);
+  std::string tag;  // an open <unit tag's text, while it spans lines
+  bool open = false;
+  while (lines.next()) {
+    std::string_view line = lines.line();
+    for (std::size_t from = 0; from <= line.size();) {
+      if (!open) {
+        const std::size_t at = line.find("<unit", from);
+        if (at == std::string_view::npos) break;
+        const std::size_t next = at + 5;
+        if (next < line.size() && !isSpace(line[next]) && line[next] != '/' && line[next] != '>') {
+          from = next;
+          continue;
+        }
+        open = true;
+        tag.clear();
+        from = next;
+      }
+      const std::size_t close = line.find('>', from);
+      tag.append(line.substr(from, close == std::string_view::npos ? line.npos : close - from));
+      if (close == std::string_view::npos) {
+        tag += '\n';
+        if (tag.size() > kLongestTag) open = false;
+        break;
+      }
+      open = false;
+      from = close + 1;
+      const std::optional<std::string_view> meter = attribute(tag, "meter");
+      if (!meter) continue;
+      const std::string value(*meter);
+      const double metres = isNumber(value) ? std::strtod(value.c_str(), nullptr) : 0.0;
+      if (!(metres > 0.0 && metres <= std::numeric_limits<double>::max())) {
+        lines.fail("<unit meter=" + Lines::quoted(value) +
+                   ">: the unit must be a positive number of metres");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void checkMeshText(const std::filesystem::path& file, const std::string& source) {
@@ -255,6 +317,7 @@ void checkMeshText(const std::filesystem::path& file, const std::string& source)
   if (extension == ".obj") checkObj(file, source);
   if (extension == ".ply") checkPly(file, source);
   if (extension == ".stl") checkAsciiStl(file, source);
+  if (extension == ".dae") checkColladaUnits(file, source);
 }
 
 }  // namespace ssch::fit
