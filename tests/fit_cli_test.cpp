@@ -106,6 +106,29 @@ TEST_F(FitCli, NamesThatAreNotUtf8AreReplacedWithAWarning) {
   EXPECT_TRUE(fs::exists(dir_ / "fitted" / (model.bodies[0].name + ".obj")));
 }
 
+TEST_F(FitCli, TheSummaryTableShowsControlCharactersInNamesAsQuestionMarks) {
+  // An object name with ESC [2J (clear the screen) and a long one: the model keeps them, the
+  // table neither clears the screen nor grows past 40 characters a name.
+  const fs::path mesh = dir_ / "box.obj";
+  {
+    std::ofstream out(mesh);
+    out << "o a\x1b[2Jb\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+        << "o " << std::string(200, 'n') << "\nv 5 0 0\nv 6 0 0\nv 5 1 0\nv 5 0 1\n"
+        << "f 5 6 7\nf 5 6 8\nf 5 7 8\nf 6 7 8\n";
+  }
+  const fs::path model_file = dir_ / "m.json";
+  const test::ChildResult r =
+      run({mesh.string(), "--split", "node", "-o", model_file.string(), "--restarts", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("box_a?[2Jb "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("box_" + std::string(33, 'n') + "... "), std::string::npos) << r.out;
+  const Model model = readModel(model_file);
+  ASSERT_EQ(model.bodies.size(), 2u);
+  EXPECT_EQ(model.bodies[0].name, "box_a\x1b[2Jb");
+  EXPECT_EQ(model.bodies[1].name, "box_" + std::string(200, 'n'));
+}
+
 // Link names come from the URDF: "../../esc" must not write outside --mesh-out.
 TEST_F(FitCli, MeshOutKeepsEveryFileInsideTheFolder) {
   const fs::path urdf = dir_ / "escape.urdf";

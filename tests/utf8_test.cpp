@@ -112,5 +112,30 @@ TEST(Utf8, ExcerptsCutAtCharacterBoundaries) {
   EXPECT_EQ(excerpt(std::string(10, '\x80'), 5), std::string(2, '\x80') + "... (10 bytes)");
 }
 
+TEST(Utf8, CharacterCountCountsCodePointsAndMalformedBytes) {
+  EXPECT_EQ(characterCount(""), 0u);
+  EXPECT_EQ(characterCount("caf\xc3\xa9"), 4u);
+  EXPECT_EQ(characterCount("\xF0\x9F\xA4\x96x"), 2u);
+  EXPECT_EQ(characterCount("\xff\xc3"), 2u);  // a stray byte and a cut sequence
+}
+
+TEST(Utf8, TableCellsCannotDriveTheTerminal) {
+  EXPECT_EQ(tableCell("arm", 6), "arm   ");
+  EXPECT_EQ(tableCell("caf\xc3\xa9", 6), "caf\xc3\xa9  ");  // padded by characters, not bytes
+  // ESC [2J (clear screen), a newline, a tab, DEL and C1's CSI (U+009B) become '?'.
+  EXPECT_EQ(tableCell("a\x1b[2Jb\nc\td\x7f"
+                      "e\xc2\x9b"
+                      "f",
+                      0),
+            "a?[2Jb?c?d?e?f");
+  EXPECT_EQ(tableCell("\xc2\xa0", 0), "\xc2\xa0");  // U+00A0 is no control character
+  EXPECT_EQ(tableCell("x\xff", 0), "x\xEF\xBF\xBD");
+  const std::string long_name(100, 'n');
+  EXPECT_EQ(tableCell(long_name, 0, 10), "nnnnnnn...");
+  EXPECT_EQ(tableCell(long_name, 12, 10), "nnnnnnn...  ");
+  EXPECT_EQ(tableCell("nnnnnnnnnn", 0, 10), "nnnnnnnnnn");  // exactly the limit: kept whole
+  EXPECT_EQ(tableCell(std::string(3, '\xF0') + "abc", 0, 4), "\xEF\xBF\xBD...");
+}
+
 }  // namespace
 }  // namespace ssch

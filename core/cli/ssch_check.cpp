@@ -35,6 +35,7 @@
 #include "ssch/mesh_export.hpp"
 #include "ssch/model_json.hpp"
 #include "ssch/trajectory.hpp"
+#include "ssch/utf8.hpp"
 
 #ifndef SSCH_SCRIPTS_DIR
 #define SSCH_SCRIPTS_DIR "scripts"
@@ -385,15 +386,16 @@ int run(const Options& options) {
     }
     const CycleRecord& min = records[closest];
     std::printf("model %s: %d bodies, %d points, %d swept volumes, %d swept points, %d pairs\n",
-                model.name.c_str(), c.bodies, c.points, c.swept_volumes, c.swept_points, c.pairs);
+                tableCell(model.name, 0).c_str(), c.bodies, c.points, c.swept_volumes,
+                c.swept_points, c.pairs);
     std::printf("mode %s, budget %llu FLOPs, latency %g s, safety distance %g m\n",
                 options.mode.c_str(), static_cast<unsigned long long>(options.budget_flops),
                 options.latency, options.safety_distance);
     std::printf("%-28s %s\n", "cycles", std::to_string(records.size()).c_str());
     std::printf("%-28s %d\n", "brake cycles", brakes);
     std::printf("%-28s %.6f m (%s - %s, t = %g s)\n", "min distance bound", min.result.min_distance,
-                pairName(checker, min.result.min_pair, true).c_str(),
-                pairName(checker, min.result.min_pair, false).c_str(), min.t);
+                tableCell(pairName(checker, min.result.min_pair, true), 0).c_str(),
+                tableCell(pairName(checker, min.result.min_pair, false), 0).c_str(), min.t);
     std::printf("%-28s %.1f / %.1f\n", "time per cycle [us] med/max", median(micros),
                 *std::max_element(micros.begin(), micros.end()));
     std::printf("%-28s %.0f / %.0f\n", "distance FLOPs med/max", median(flops),

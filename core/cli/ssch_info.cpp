@@ -16,6 +16,7 @@
 #include "ssch/kinematics.hpp"
 #include "ssch/mesh_export.hpp"
 #include "ssch/model_json.hpp"
+#include "ssch/utf8.hpp"
 #include "ssch/volume.hpp"
 
 namespace {
@@ -74,8 +75,8 @@ int run(const std::string& model_file, const std::string& q_text, int pair_count
   std::printf(
       "%s: model '%s', %d frames, %d independent joints, %zu bodies, %zu points, %zu ignored "
       "pairs\n\n",
-      model_file.c_str(), model.name.c_str(), kinematics.frameCount(), kinematics.jointCount(),
-      model.bodies.size(), points, model.ignore_pairs.size());
+      model_file.c_str(), tableCell(model.name, 0).c_str(), kinematics.frameCount(),
+      kinematics.jointCount(), model.bodies.size(), points, model.ignore_pairs.size());
 
   std::printf("%-12s %-10s %6s %10s %12s %12s\n", "body", "frame", "points", "radius[m]",
               "volume[dm3]", "hull[dm3]");
@@ -83,8 +84,9 @@ int run(const std::string& model_file, const std::string& q_text, int pair_count
   for (const Body& body : model.bodies) {
     const SschMeasures m = measure(body.shape.view());
     total += m.volume;
-    std::printf("%-12s %-10s %6zu %10.4f %12.4f %12.4f\n", body.name.c_str(), body.frame.c_str(),
-                body.shape.size(), body.shape.radius(), 1e3 * m.volume, 1e3 * m.hull_volume);
+    std::printf("%s %s %6zu %10.4f %12.4f %12.4f\n", tableCell(body.name, 12).c_str(),
+                tableCell(body.frame, 10).c_str(), body.shape.size(), body.shape.radius(),
+                1e3 * m.volume, 1e3 * m.hull_volume);
   }
   std::printf("%-12s %-10s %6zu %10s %12.4f\n\n", "total", "", points, "", 1e3 * total);
 
@@ -113,9 +115,10 @@ int run(const std::string& model_file, const std::string& q_text, int pair_count
               "upper[mm]", "iter");
   for (std::size_t k = 0; k < pairs.size() && static_cast<int>(k) < pair_count; ++k) {
     const PairDistance& p = pairs[k];
-    std::printf("%-12s %-12s %-10s %14.6f %14.6f %5d\n", model.bodies[p.a].name.c_str(),
-                model.bodies[p.b].name.c_str(), kinematics.frame(p.lca).name.c_str(),
-                1e3 * p.gjk.lower, 1e3 * p.gjk.upper, p.gjk.iterations);
+    std::printf("%s %s %s %14.6f %14.6f %5d\n", tableCell(model.bodies[p.a].name, 12).c_str(),
+                tableCell(model.bodies[p.b].name, 12).c_str(),
+                tableCell(kinematics.frame(p.lca).name, 10).c_str(), 1e3 * p.gjk.lower,
+                1e3 * p.gjk.upper, p.gjk.iterations);
   }
 
   if (!export_file.empty()) {

@@ -1,5 +1,7 @@
 #include "ssch/utf8.hpp"
 
+#include <algorithm>
+
 namespace ssch {
 
 std::size_t utf8SequenceLength(std::string_view text, std::size_t at) {
@@ -67,6 +69,38 @@ std::string excerpt(std::string_view text, std::size_t max_bytes) {
     --cut;
   }
   return std::string(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
+std::size_t characterCount(std::string_view text) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < text.size(); ++count)
+    i += std::max<std::size_t>(1, utf8SequenceLength(text, i));
+  return count;
+}
+
+std::string tableCell(std::string_view text, std::size_t width, std::size_t max_characters) {
+  const std::string valid = replaceInvalidUtf8(text);
+  const bool cut = characterCount(valid) > max_characters;
+  const std::size_t kept = cut ? (max_characters > 3 ? max_characters - 3 : 0) : max_characters;
+  std::string out;
+  std::size_t characters = 0;
+  for (std::size_t i = 0; i < valid.size() && characters < kept; ++characters) {
+    const std::size_t length = utf8SequenceLength(valid, i);
+    const unsigned lead = static_cast<unsigned char>(valid[i]);
+    const bool c1 = lead == 0xC2 && static_cast<unsigned char>(valid[i + 1]) < 0xA0;
+    if (lead < 0x20 || lead == 0x7F || c1) {
+      out += '?';
+    } else {
+      out.append(valid, i, length);
+    }
+    i += length;
+  }
+  if (cut) {
+    out += "...";
+    characters += 3;
+  }
+  if (characters < width) out.append(width - characters, ' ');
+  return out;
 }
 
 }  // namespace ssch

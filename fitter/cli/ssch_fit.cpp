@@ -46,6 +46,7 @@
 #include "ssch/mesh_export.hpp"
 #include "ssch/model_json.hpp"
 #include "ssch/support_mesh.hpp"
+#include "ssch/utf8.hpp"
 
 namespace {
 
@@ -122,22 +123,25 @@ bool isUrdf(const std::string& file) {
 /// The table of the fitted bodies. `seconds` is the fits' elapsed time: bodies are fitted several
 /// at a time, so their own times (a body's row) add up to more.
 void printSummary(const std::vector<fit::NamedBody>& bodies, double seconds) {
-  int width = 5;
-  for (const fit::NamedBody& entry : bodies)
-    width = std::max(width, static_cast<int>(entry.name.size()));
-  std::printf("%-*s %9s %9s %3s %10s %12s %9s %8s\n", width, "body", "vertices", "hull", "n",
-              "r[m]", "volume[dm3]", "vol/hull", "seconds");
+  constexpr std::size_t kLongestName = 40;  // longer names are cut in the table (not the model)
+  std::size_t width = 5;
+  for (const fit::NamedBody& entry : bodies) {
+    width = std::max(width, std::min(characterCount(entry.name), kLongestName));
+  }
+  std::printf("%s %9s %9s %3s %10s %12s %9s %8s\n", tableCell("body", width).c_str(), "vertices",
+              "hull", "n", "r[m]", "volume[dm3]", "vol/hull", "seconds");
   double volume = 0.0;
   for (const fit::NamedBody& entry : bodies) {
     const fit::FitStats& s = entry.body.stats;
     char ratio[32] = "-";
     if (s.volume_ratio) std::snprintf(ratio, sizeof ratio, "%.4f", *s.volume_ratio);
-    std::printf("%-*s %9zu %9zu %3d %10.6f %12.6f %9s %8.2f\n", width, entry.name.c_str(),
-                s.vertices, s.hull_vertices, s.points, s.radius, 1e3 * s.volume, ratio, s.seconds);
+    std::printf("%s %9zu %9zu %3d %10.6f %12.6f %9s %8.2f\n",
+                tableCell(entry.name, width, kLongestName).c_str(), s.vertices, s.hull_vertices,
+                s.points, s.radius, 1e3 * s.volume, ratio, s.seconds);
     volume += s.volume;
   }
-  std::printf("%-*s %9s %9s %3s %10s %12.6f %9s %8.2f\n", width, "total", "", "", "", "",
-              1e3 * volume, "", seconds);
+  std::printf("%s %9s %9s %3s %10s %12.6f %9s %8.2f\n", tableCell("total", width).c_str(), "", "",
+              "", "", 1e3 * volume, "", seconds);
 }
 
 /// What is to be fitted: the bodies, and for a robot its frames.

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "ssch/fit/hull_points.hpp"
 #include "ssch/input_file.hpp"
 #include "ssch/utf8.hpp"
 
@@ -216,6 +217,11 @@ Pose toPose(const urdf::Pose& pose, const std::string& where) {
   const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   if (!t.allFinite() || !q.coeffs().allFinite()) {
     throw InputError(where + ": the origin is not finite");
+  }
+  // As for vertices (hull_points.hpp): not a robot in metres, and the frames' bounds would
+  // overflow in the checker.
+  if (t.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+    throw InputError(where + ": the origin is beyond 1e9 m (wrong unit?)");
   }
   Pose out = Pose::Identity();
   out.translation() = t;

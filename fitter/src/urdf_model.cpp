@@ -28,7 +28,8 @@ struct LinkPlace {
 /// sines and cosines), the product and the translation each cost a few 2^-53 of those lengths;
 /// 2^-48 = 32 x 2^-53 a transform leaves room for all of them.
 double transformRounding(int transforms, double lengths) {
-  return 0x1p-48 * transforms * lengths;
+  // No transform is exact, even for lengths that overflowed (0 x inf is NaN).
+  return transforms == 0 ? 0.0 : 0x1p-48 * transforms * lengths;
 }
 
 /// The largest |v| of `vertices`.

@@ -27,4 +27,14 @@ std::string replaceInvalidUtf8(std::string_view text);
 /// was echoed whole in its error line.
 std::string excerpt(std::string_view text, std::size_t max_bytes = 60);
 
+/// The number of characters of `text`: code points, a malformed byte counting as one. It is the
+/// text's width in a table for the scripts names are written in (a wide CJK character counts 1).
+std::size_t characterCount(std::string_view text);
+
+/// `text` as one cell of a terminal table: each control character (C0, DEL, and C1, U+0080 to
+/// U+009F) becomes '?', so that a name from a file cannot move the cursor, recolour or clear the
+/// screen, or break the line; cut to at most `max_characters` characters, the last three "...";
+/// then padded with spaces to `width` characters. Malformed bytes become U+FFFD.
+std::string tableCell(std::string_view text, std::size_t width, std::size_t max_characters = 40);
+
 }  // namespace ssch
