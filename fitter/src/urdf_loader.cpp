@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -153,6 +154,20 @@ std::string childLink(const TiXmlElement& joint, const char* tag) {
   return link == nullptr ? std::string() : std::string(link);
 }
 
+/// Refuses an element of `parent` that appears twice where urdfdom reads only the first and
+/// silently drops the rest: a second <geometry> or <origin> was geometry or a pose the body did
+/// not get. `what` names the parent ("link 'a' collision").
+void refuseRepeated(const TiXmlElement& parent, std::initializer_list<const char*> tags,
+                    const std::string& what, const std::string& source) {
+  for (const char* tag : tags) {
+    const TiXmlElement* first = parent.FirstChildElement(tag);
+    const TiXmlElement* second = first == nullptr ? nullptr : first->NextSiblingElement(tag);
+    if (second == nullptr) continue;
+    throw InputError(source + ": line " + std::to_string(second->Row()) + ": " + what +
+                     " has a second <" + tag + "> (urdfdom reads only the first)");
+  }
+}
+
 /// Malformed XML gives an empty outline; urdfdom then says what is wrong with it. A link or joint
 /// named "" is refused here (InputError naming `source` and the line): urdfdom accepts it, and the
 /// model cannot name such a frame or joint.
@@ -162,6 +177,10 @@ Outline readOutline(const std::string& text, const std::string& source) {
   document.Parse(text.c_str());
   const TiXmlElement* robot = document.FirstChildElement("robot");
   if (robot == nullptr) return outline;
+  if (const TiXmlElement* again = robot->NextSiblingElement("robot"); again != nullptr) {
+    throw InputError(source + ": line " + std::to_string(again->Row()) +
+                     ": a second <robot> (urdfdom reads only the first)");
+  }
   for (const TiXmlElement* e = robot->FirstChildElement(); e != nullptr;
        e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
@@ -173,8 +192,26 @@ Outline readOutline(const std::string& text, const std::string& source) {
     }
     if (tag == "link") {
       outline.links.push_back({name, childCount(*e, "collision"), childCount(*e, "visual")});
+      for (const char* kind : {"collision", "visual"}) {
+        for (const TiXmlElement* g = e->FirstChildElement(kind); g != nullptr;
+             g = g->NextSiblingElement(kind)) {
+          refuseRepeated(*g, {"geometry", "origin"}, "link '" + std::string(name) + "' " + kind,
+                         source);
+          if (const TiXmlElement* geometry = g->FirstChildElement("geometry")) {
+            if (const TiXmlElement* shape = geometry->FirstChildElement();
+                shape != nullptr && shape->NextSiblingElement() != nullptr) {
+              throw InputError(source + ": line " +
+                               std::to_string(shape->NextSiblingElement()->Row()) + ": link '" +
+                               name + "' " + kind +
+                               ": a <geometry> holds one shape (urdfdom reads only the first)");
+            }
+          }
+        }
+      }
     }
     if (tag == "joint") {
+      refuseRepeated(*e, {"origin", "axis", "limit", "parent", "child", "mimic"},
+                     "joint '" + std::string(name) + "'", source);
       outline.joints.push_back({name, childLink(*e, "parent"), childLink(*e, "child")});
     }
   }
