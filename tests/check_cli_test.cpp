@@ -100,6 +100,38 @@ TEST(CheckCli, AJointTooFastToStopMeansBrake) {
   }
 }
 
+TEST(CheckCli, AModelWithoutJointsOrPairsHasOneStateAndNothingToPlot) {
+  // Fitted meshes (ssch-fit a.obj b.obj) are fixed bodies: no joint, so no --q to give. With one
+  // body there is no pair either: the summary says so, and --plot refuses (it drew a flat line).
+  const test::ScratchDir dir("check_cli_no_joints");
+  const fs::path model =
+      dir.write("fixed.json",
+                R"({"format": "ssch-model", "version": 1, "name": "fixed", "units": "m",
+          "frames": [{"name": "world"}],
+          "bodies": [{"name": "box", "frame": "world", "points": [[0, 0, 0], [1, 0, 0]],
+                      "radius": 0.1}]})");
+  const test::ChildResult r = test::runChild({SSCH_CHECK_EXE, model.string()}, 600.0);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("min distance bound           none (no pair of bodies to check)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("decision: safe to wait one more cycle"), std::string::npos) << r.out;
+  const test::ChildResult plot =
+      test::runChild({SSCH_CHECK_EXE, model.string(), "--plot", (dir / "p.png").string()}, 600.0);
+  EXPECT_EQ(plot.exit_code, 2);
+  EXPECT_EQ(plot.err,
+            "ssch-check: --plot: the model has no pair of bodies to check, so no distance to "
+            "plot\n");
+  EXPECT_FALSE(fs::exists(dir / "p.png"));
+  // A model with joints still needs the state.
+  const test::ChildResult humanoid = test::runChild(
+      {SSCH_CHECK_EXE, (test::sourceDir() / "data/humanoid/model.json").string()}, 600.0);
+  EXPECT_EQ(humanoid.exit_code, 2);
+  EXPECT_EQ(humanoid.err,
+            "ssch-check: give the state with --q (and --qd) or a --trajectory CSV (the model has "
+            "19 independent joints)\n");
+}
+
 /// The rows of an RFC 4180 CSV text: fields split at commas outside quotes, "" inside quotes is
 /// one quote, and a line break inside quotes is part of the field.
 std::vector<std::vector<std::string>> csvRows(const std::string& text) {

@@ -240,15 +240,18 @@ TEST(Checker, ACycleAllocatesNothing) {
 
 TEST(Checker, MissingAccelerationIsAClearErrorUnlessDefaulted) {
   Model model = humanoid();
-  Joint& elbow = *model.frames[Kinematics(model).frameIndex("lArm3")].joint;
+  const int frame = Kinematics(model).frameIndex("lArm3");
+  Joint& elbow = *model.frames[frame].joint;
   elbow.acceleration.reset();
   try {
     Checker checker(model, paperSettings());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "joint 'lArm3' has no acceleration (a_max) in the model; give one or pass "
-              "--acceleration");
+    std::string expected = "/frames/";  // appended: GCC 12 warns falsely on "..." + to_string
+    expected += std::to_string(frame) +
+                "/joint: joint 'lArm3' has no acceleration (a_max); give one or pass "
+                "--acceleration";
+    EXPECT_EQ(std::string(e.what()), expected);
   }
   CheckerSettings settings = paperSettings();
   settings.intervals.default_acceleration = 20.0;

@@ -309,12 +309,19 @@ int run(const Options& options) {
   const std::unique_ptr<Checker> checker_owner = makeChecker(model, settings, options.model);
   Checker& checker = *checker_owner;
   const int plot_pair = options.plot_pair.empty() ? -1 : findPair(checker, options.plot_pair);
+  if (!options.plot.empty() && checker.pairs().empty()) {  // the plot was a flat line at 0 cm
+    throw InputError("--plot: the model has no pair of bodies to check, so no distance to plot");
+  }
   const Kinematics& kinematics = checker.kinematics();
   const auto joints = static_cast<std::size_t>(kinematics.jointCount());
 
   Trajectory trajectory;
   if (!options.trajectory.empty()) {
     trajectory = readTrajectory(options.trajectory, kinematics);
+  } else if (options.q.empty() && joints > 0) {
+    // (A model without joints, such as fitted meshes, has one state: q is empty.)
+    throw InputError("give the state with --q (and --qd) or a --trajectory CSV (the model has " +
+                     std::to_string(joints) + " independent joints)");
   } else {
     trajectory.time = {0.0};
     trajectory.position = {cli::parseNumberList(options.q, joints, "--q")};
@@ -393,9 +400,14 @@ int run(const Options& options) {
                 options.latency, options.safety_distance);
     std::printf("%-28s %s\n", "cycles", std::to_string(records.size()).c_str());
     std::printf("%-28s %d\n", "brake cycles", brakes);
-    std::printf("%-28s %.6f m (%s - %s, t = %g s)\n", "min distance bound", min.result.min_distance,
-                tableCell(pairName(checker, min.result.min_pair, true), 0).c_str(),
-                tableCell(pairName(checker, min.result.min_pair, false), 0).c_str(), min.t);
+    if (min.result.min_pair < 0) {
+      std::printf("%-28s none (no pair of bodies to check)\n", "min distance bound");
+    } else {
+      std::printf("%-28s %.6f m (%s - %s, t = %g s)\n", "min distance bound",
+                  min.result.min_distance,
+                  tableCell(pairName(checker, min.result.min_pair, true), 0).c_str(),
+                  tableCell(pairName(checker, min.result.min_pair, false), 0).c_str(), min.t);
+    }
     std::printf("%-28s %.1f / %.1f\n", "time per cycle [us] med/max", median(micros),
                 *std::max_element(micros.begin(), micros.end()));
     std::printf("%-28s %.0f / %.0f\n", "distance FLOPs med/max", median(flops),
@@ -444,10 +456,6 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", o.quiet, "no summary, no progress bar");
   if (const int code = ssch::cli::parseCommandLine(app, argc, argv, "ssch-check"); code >= 0) {
     return code;
-  }
-  if (o.q.empty() && o.trajectory.empty()) {
-    std::cerr << "ssch-check: give the state with --q (and --qd) or a --trajectory CSV\n";
-    return 2;
   }
   return ssch::cli::exitCodeOf("ssch-check", [&] { return run(o); });
 }

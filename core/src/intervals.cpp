@@ -86,15 +86,14 @@ JointIntervals::JointIntervals(const Kinematics& kinematics, const IntervalSetti
     const int j = kinematics.drivingJoint(frame);
     const auto a_max = joint->acceleration ? joint->acceleration : settings.default_acceleration;
     const auto a_brake = joint->deceleration ? joint->deceleration : settings.default_deceleration;
+    // The model's frames are the kinematics' frames, in the same order: the JSON pointer.
+    std::string where = "/frames/";  // appended: GCC 12 warns falsely on "..." + to_string
+    where += std::to_string(frame) + "/joint: joint '" + joint->name;
     if (!a_max || !(*a_max > 0.0)) {
-      throw InputError("joint '" + joint->name +
-                       "' has no acceleration (a_max) in the model; give one or pass "
-                       "--acceleration");
+      throw InputError(where + "' has no acceleration (a_max); give one or pass --acceleration");
     }
     if (!a_brake || !(*a_brake > 0.0)) {
-      throw InputError("joint '" + joint->name +
-                       "' has no deceleration (a_B) in the model; give one or pass "
-                       "--deceleration");
+      throw InputError(where + "' has no deceleration (a_B); give one or pass --deceleration");
     }
     acceleration_[j] = *a_max;
     deceleration_[j] = *a_brake;
