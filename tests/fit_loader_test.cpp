@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <assimp/DefaultLogger.hpp>
 
 #include "ssch/fit/child_process.hpp"
@@ -525,6 +527,22 @@ TEST_F(FitLoader, AHeaderDeclaringHundredsOfMillionsOfVerticesIsRefusedFast) {
   rusage usage{};
   ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
   EXPECT_LT(usage.ru_maxrss, 1536L * 1024) << "KiB, the largest child";
+}
+
+TEST_F(FitLoader, FilesAMeshNamesOpenOnlyIfTheyAreRegularFiles) {
+  // An OBJ's material library on a FIFO blocked the reader until its 600 s wall-clock budget
+  // ran out: now it is a missing material file (assimp warns and reads the geometry).
+  const fs::path fifo = dir_ / "fifo.mtl";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto start = std::chrono::steady_clock::now();
+  const LoadedMesh mesh = loadMesh(write("fifo.obj", std::string("mtllib fifo.mtl\n") + kTetraObj));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  EXPECT_EQ(mesh.triangles(), 4u);
+  // A material library that is a regular file still opens (its name reaches the mesh).
+  write("red.mtl", "newmtl red\nKd 1 0 0\n");
+  EXPECT_EQ(loadMesh(write("red.obj", std::string("mtllib red.mtl\nusemtl red\n") + kTetraObj))
+                .triangles(),
+            4u);
 }
 
 // Seeded random byte edits (overwrite, delete, insert, truncate) of small valid files of six

@@ -1,8 +1,11 @@
 #include "ssch/fit/mesh_loader.hpp"
 
+#include <sys/stat.h>
+
 #include <assimp/config.h>
 #include <assimp/scene.h>
 
+#include <assimp/DefaultIOSystem.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -106,6 +109,23 @@ class ImportLog : public Assimp::LogStream {
   static constexpr unsigned kSeverities = Assimp::Logger::Warn | Assimp::Logger::Err;
   bool created_ = false;
   std::vector<std::string> messages_;
+};
+
+/// assimp's file system, but only regular files open. A mesh names other files (an OBJ's mtllib,
+/// glTF buffers), and a FIFO there blocked the reader until its wall-clock budget ran out (600
+/// s, measured); a device could be read forever. The file itself is checked by checkReadable.
+class RegularFilesOnly : public Assimp::DefaultIOSystem {
+ public:
+  bool Exists(const char* file) const override { return isRegularFile(file); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    return isRegularFile(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
+  }
+
+ private:
+  static bool isRegularFile(const char* file) {
+    struct stat status {};
+    return file != nullptr && ::stat(file, &status) == 0 && S_ISREG(status.st_mode);
+  }
 };
 
 struct PendingNode {
@@ -308,6 +328,7 @@ std::string readerError(const Assimp::Importer& importer, const std::string& sou
 /// Reads the file with assimp, in this process (loadMesh runs it in a child).
 LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   Assimp::Importer importer;
+  importer.SetIOHandler(new RegularFilesOnly);  // the importer owns it
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
   // No post-processing: the fit needs only the vertices that faces use, and assimp's own
   // triangulation asserts (aborting the process) on the empty faces of a truncated OFF file.
