@@ -80,6 +80,17 @@ class Reader {
     return {number(value[0], path + "/0"), number(value[1], path + "/1"),
             number(value[2], path + "/2")};
   }
+  /// A finite number within +-kMaxModelLength metres.
+  double length(const Json& value, const std::string& path) const {
+    const double x = number(value, path);
+    if (std::abs(x) > kMaxModelLength) fail(path, "a length within 1e9 m", value);
+    return x;
+  }
+  Vec3 point(const Json& value, const std::string& path) const {
+    if (!value.is_array() || value.size() != 3) fail(path, "an array of 3 numbers", value);
+    return {length(value[0], path + "/0"), length(value[1], path + "/1"),
+            length(value[2], path + "/2")};
+  }
   double field(const Json& object, const std::string& path, const char* key) const {
     return number(required(object, path, key), path + "/" + key);
   }
@@ -98,7 +109,7 @@ class Reader {
 Origin readOrigin(const Reader& in, const Json& value, const std::string& path) {
   in.object(value, path);
   Origin origin;
-  if (const Json* xyz = in.optional(value, "xyz")) origin.xyz = in.vec3(*xyz, path + "/xyz");
+  if (const Json* xyz = in.optional(value, "xyz")) origin.xyz = in.point(*xyz, path + "/xyz");
   if (const Json* rpy = in.optional(value, "rpy")) origin.rpy = in.vec3(*rpy, path + "/rpy");
   return origin;
 }
@@ -147,14 +158,14 @@ Body readBody(const Reader& in, const Json& value, const std::string& path) {
   Body body;
   body.name = in.string(in.required(value, path, "name"), path + "/name");
   body.frame = in.string(in.required(value, path, "frame"), path + "/frame");
-  const double radius = in.field(value, path, "radius");
+  const double radius = in.length(in.required(value, path, "radius"), path + "/radius");
   if (radius < 0.0) in.fail(path + "/radius", "a radius >= 0", value["radius"]);
   const Json& points = in.array(in.required(value, path, "points"), path + "/points");
   if (points.empty()) in.fail(path + "/points", "at least one point", points);
   std::vector<Vec3> coordinates;
   coordinates.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    coordinates.push_back(in.vec3(points[i], path + "/points/" + std::to_string(i)));
+    coordinates.push_back(in.point(points[i], path + "/points/" + std::to_string(i)));
   }
   body.shape = Ssch(std::move(coordinates), radius, in.source() + ": " + path);
   if (const Json* fit = in.optional(value, "fit")) body.fit = in.object(*fit, path + "/fit");

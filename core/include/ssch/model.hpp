@@ -85,6 +85,9 @@ struct Model {
 
 /// Deepest frame tree accepted; deeper trees are refused as hostile input.
 inline constexpr int kMaxFrameDepth = 1000;
+/// Lengths in a model (origin translations, body points, radii) beyond this many metres are
+/// refused: they are not a robot in metres, and the sweeps' bounds of such frames overflow.
+inline constexpr double kMaxModelLength = 1e9;
 
 /// Sets DESIGN.md's default sweep operator on every joint i with !has_sweep[i]: circ2 (trans2 for
 /// prismatic joints) on the trunk, from the root to the first frame where the tree branches into

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ssch/model.hpp"
 #include "ssch/ssch.hpp"
 
 namespace ssch::fit {
@@ -27,7 +28,7 @@ struct BodyPoints {
 
 /// Coordinates beyond this are refused: they are not a robot in metres, and volumes of such
 /// bodies would overflow.
-inline constexpr double kMaxCoordinate = 1e9;
+inline constexpr double kMaxCoordinate = kMaxModelLength;
 
 /// Deduplicates and reduces to the hull; `rounding` becomes BodyPoints::rounding. Throws
 /// InputError starting with `source` when there are no vertices, a vertex is not finite or beyond
