@@ -22,8 +22,9 @@
 
 namespace ssch::fit {
 
-/// Checks `file` as its extension says (.obj, .ply, .stl, .dae; any case); other formats pass. Throws
-/// InputError "SOURCE: line N: ..." (or "SOURCE: ..." for a file cut short) for the defects above.
+/// Checks `file` as its extension says (.obj, .ply, .stl, .dae; any case); other formats pass.
+/// Throws InputError "SOURCE: line N: ..." (or "SOURCE: ..." for a file cut short) for the defects
+/// above.
 void checkMeshText(const std::filesystem::path& file, const std::string& source);
 
 }  // namespace ssch::fit
