@@ -259,9 +259,12 @@ RobotInput robotInput(const UrdfRobot& robot, const RobotOptions& options) {
       const std::string element_where =
           where + (visual ? " visual " : " collision ") + std::to_string(k);
       for (MeshPiece& piece : vertices.pieces(element, element_where, base)) {
+        // A link in its own frame (no fixed joint above it) adds no rounding: skip the pass.
         const double rounding =
-            piece.rounding +
-            transformRounding(at.fixed_joints, largestNorm(piece.vertices) + at.reach);
+            at.fixed_joints == 0
+                ? piece.rounding
+                : piece.rounding +
+                      transformRounding(at.fixed_joints, largestNorm(piece.vertices) + at.reach);
         for (Vec3& v : piece.vertices) v = at.pose * v;
         if (options.split == SplitMode::kLink && !bodies.empty()) {
           BodyInput& body = bodies.front();
