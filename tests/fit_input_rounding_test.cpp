@@ -43,8 +43,11 @@ Gmpzf powerOfTen(int k) {
   return p;
 }
 
-/// N / 10^k as decimal text, every digit written ("-0.000012345" for N = -12345, k = 9).
-std::string decimal(std::int64_t n, int k) {
+/// N / 10^k as decimal text, every digit written ("-0.000012345" for N = -12345, k = 9); with
+/// an exponent e > 0, as the mantissa N / 10^(k + e) and "e<e>" ("-0.000000000012345e3" for
+/// e = 3): with 12 zeros after the point, assimp's 15 decimals keep 3 of N's digits.
+std::string decimal(std::int64_t n, int k, int e = 0) {
+  if (e > 0) return decimal(n, k + e) + "e" + std::to_string(e);
   const bool negative = n < 0;
   std::string digits = std::to_string(negative ? -n : n);
   if (digits.size() <= static_cast<std::size_t>(k)) {
@@ -74,11 +77,13 @@ std::vector<IntegerPoint> ellipsoidPoints(std::size_t count, const std::array<do
   return points;
 }
 
-/// An OBJ of the points with every one used by a face (a fan from the first).
-std::string objText(const std::vector<IntegerPoint>& points, int k) {
+/// An OBJ of the points with every one used by a face (a fan from the first), with exponent e
+/// (decimal).
+std::string objText(const std::vector<IntegerPoint>& points, int k, int e = 0) {
   std::string text;
   for (const IntegerPoint& p : points) {
-    text += "v " + decimal(p[0], k) + " " + decimal(p[1], k) + " " + decimal(p[2], k) + "\n";
+    text +=
+        "v " + decimal(p[0], k, e) + " " + decimal(p[1], k, e) + " " + decimal(p[2], k, e) + "\n";
   }
   for (std::size_t i = 2; i < points.size(); ++i) {
     text += "f 1 " + std::to_string(i) + " " + std::to_string(i + 1) + "\n";
@@ -180,6 +185,39 @@ TEST_F(FitInputRounding, FarFromTheOriginFloatIsCoarse) {
   EXPECT_GT(outside.without_bound, 0u);
 }
 
+TEST_F(FitInputRounding, DigitsAssimpDropsAfterThe15thDecimalAreBounded) {
+  // Written with 12 zeros after the point and e12, each coordinate keeps 3 significant digits in
+  // assimp (0.000000000000123456789e12 is read as 0.123): the file's fraction cut, 10^(12 - 15),
+  // is then the bound's largest part.
+  constexpr int kDigits = 9;
+  const std::vector<IntegerPoint> points =
+      ellipsoidPoints(200, {0.31, 0.12, 0.07}, {0.4, -0.2, 0.9}, kDigits, 15);
+  const LoadedMesh mesh = loadMesh(dir_.write("cut.obj", objText(points, kDigits, 12)));
+  const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "cut").front();
+  EXPECT_GT(piece.rounding, 1e-3);
+  EXPECT_LT(piece.rounding, 2e-3);
+  const Outside outside =
+      fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
+  EXPECT_EQ(outside.with_bound, 0u);
+  EXPECT_GT(outside.without_bound, 0u);
+}
+
+TEST_F(FitInputRounding, TheDroppedDigitsOfATinyBodyAreBounded) {
+  // A body 1e-10 m across written with 21 decimals: assimp keeps 15, an absolute error of up to
+  // 1e-15 m, which is 1e-5 of the coordinates, ten times float's relative rounding.
+  constexpr int kDigits = 21;
+  const std::vector<IntegerPoint> points =
+      ellipsoidPoints(200, {3.1e-11, 1.2e-11, 0.7e-11}, {4e-11, -2e-11, 9e-11}, kDigits, 16);
+  const LoadedMesh mesh = loadMesh(dir_.write("tiny.obj", objText(points, kDigits)));
+  const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "tiny").front();
+  EXPECT_GT(piece.rounding, 1e-15);
+  EXPECT_LT(piece.rounding, 3e-15);
+  const Outside outside =
+      fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
+  EXPECT_EQ(outside.with_bound, 0u);
+  EXPECT_GT(outside.without_bound, 0u);
+}
+
 /// 4 x 4 matrices of integers over 10^digits (row-major; the last row is 0 0 0 10^digits).
 struct DecimalMatrix {
   std::array<std::int64_t, 12> top;  ///< the first three rows
@@ -271,6 +309,34 @@ TEST_F(FitInputRounding, ColladaNodeTransformsAndUnitAreBounded) {
   const Outside outside = fitAndCount(piece.vertices, piece.rounding, truth, denominator);
   EXPECT_EQ(outside.with_bound, 0u);
   EXPECT_GT(outside.without_bound, 0u);
+}
+
+TEST_F(FitInputRounding, DigitsDroppedFromANodeMatrixAreBounded) {
+  // A <matrix> translation of 0.123456789 m written as 0.000000000000123456789e12: assimp keeps
+  // 0.123, so every vertex moves by 4.6e-4 m in x, which the bound must cover.
+  const std::string dae =
+      "<?xml version=\"1.0\"?>\n"
+      "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+      "<asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
+      "<library_geometries><geometry id=\"g\"><mesh>\n"
+      "<source id=\"p\"><float_array id=\"pa\" count=\"12\">0 0 0 0.5 0 0 0 0.5 0 0 0 0.5"
+      "</float_array><technique_common><accessor source=\"#pa\" count=\"4\" stride=\"3\">"
+      "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+      "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+      "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+      "<triangles count=\"2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+      "<p>0 1 2 0 2 3</p></triangles>\n</mesh></geometry></library_geometries>\n"
+      "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><matrix>"
+      "1 0 0 0.000000000000123456789e12 0 1 0 0 0 0 1 0 0 0 0 1</matrix>"
+      "<instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
+      "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+  const MeshPiece piece =
+      splitMesh(loadMesh(dir_.write("cut.dae", dae)), SplitMode::kFile, "cut").front();
+  ASSERT_EQ(piece.vertices.size(), 4u);
+  const double error = std::abs(piece.vertices[0].x() - 0.123456789);
+  EXPECT_GT(error, 4e-4);  // assimp did drop the digits
+  EXPECT_GE(piece.rounding, error);
+  EXPECT_LT(piece.rounding, 0.01);
 }
 
 TEST_F(FitInputRounding, UrdfScaleAndOriginKeepTheBound) {

@@ -27,6 +27,11 @@ class MeshTextCheck : public ::testing::Test {
     return {};
   }
 
+  /// The fraction cut checkMeshText finds in `text`.
+  double cut(const std::string& name, const std::string& text) {
+    return checkMeshText(dir_.write(name, text), name).fraction_cut;
+  }
+
   test::ScratchDir dir_{"mesh_text_check_test"};
 };
 
@@ -138,9 +143,69 @@ TEST_F(MeshTextCheck, ColladaUnitsMustBePositiveNumbersOfMetres) {
 }
 
 TEST_F(MeshTextCheck, OtherFormatsPass) {
-  EXPECT_EQ(error("x.off", "v abc\n"), "");
+  EXPECT_EQ(error("x.off", "v abc\n"), "");  // an OFF's words that are not numbers are assimp's
   EXPECT_EQ(error("x.dae", "v abc\n"), "");
   EXPECT_EQ(error("x.gltf", "<unit meter=\"-1\"/>"), "");
+}
+
+TEST_F(MeshTextCheck, NumbersAssimpMisreadsAreRefusedInEveryTextFormat) {
+  // Measured on assimp 5.2: 99999999999999999999 is read as 0, 30000000000000000000e-15 as
+  // 11553.26, 1e99999999999999999999 as 1.
+  const std::string twenty = "30000000000000000000e-15";
+  const std::string misread =
+      "assimp misreads a number with more than 19 digits before its "
+      "point or in its exponent: ";
+  EXPECT_EQ(error("i.obj", "v 0 0 0\nv " + twenty + " 0 1\n"),
+            "i.obj: line 2: " + misread + "'" + twenty + "'");
+  EXPECT_EQ(error("e.obj", "v 1e99999999999999999999 0 1\n"),
+            "e.obj: line 1: " + misread + "'1e99999999999999999999'");
+  EXPECT_EQ(error("i.ply", std::string(kPlyHeader) + "0 0 0\n" + twenty + " 0 0\n"),
+            "i.ply: line 12: " + misread + "'" + twenty + "'");
+  EXPECT_EQ(error("i.stl", "solid a\nvertex 0 " + twenty + " 0\nendsolid\n"),
+            "i.stl: line 2: " + misread + "'" + twenty + "'");
+  EXPECT_EQ(error("i.off", "OFF\n3 1 0\n0 0 0\n1 0 " + twenty + "\n"),
+            "i.off: line 4: " + misread + "'" + twenty + "'");
+  EXPECT_EQ(
+      error("i.dae", "<COLLADA>\n<float_array count=\"3\">0 0\n " + twenty + "</float_array>\n"),
+      "i.dae: line 3: " + misread + "'" + twenty + "'");
+  // 19 digits are read right; leading zeros are not significant.
+  EXPECT_EQ(
+      error("19.obj", "v 9999999999999999999 0000000000000000000000001 1e0000000000000000000009\n"),
+      "");
+  EXPECT_NE(error("long.obj", "v 0 0 1." + std::string(300, '0') + "\n")
+                .find("line 1: a number of more than 256 characters: '1.000"),
+            std::string::npos);
+  EXPECT_EQ(error("huge.obj", "v 0.1234567890123456789e30 0 0\n"),
+            "huge.obj: line 1: '0.1234567890123456789e30' has more than 15 digits after its "
+            "point, which assimp drops, and its exponent makes them worth more than 1e9 m");
+  // In a Collada file, attributes, comments and words are not the elements' numbers.
+  EXPECT_EQ(error("words.dae", "<COLLADA id=\"" + twenty + "\"><!-- " + twenty + " -->\n<p>x" +
+                                   twenty + " abc</p>"),
+            "");
+}
+
+TEST_F(MeshTextCheck, TheFractionCutIsWhatTheDroppedDigitsCanBeWorth) {
+  EXPECT_EQ(cut("plain.obj", "v 0.123456789012345 1 2\nvt 0.1234567890123456789 0\n"), 0.0);
+  EXPECT_EQ(cut("long.obj", "v 0.1234567890123456789 1 2\n"), 1e-15);
+  EXPECT_EQ(cut("exp.obj", "v 0.00000000000000012345e16 1 2\nv 1.1234567890123456789e-5 0 0\n"),
+            10.0);
+  EXPECT_EQ(cut("neg.obj", "v 1.1234567890123456789e-5 0 0\n"), 1e-20);
+  EXPECT_EQ(
+      cut("a.ply", std::string(kPlyHeader) +
+                       "0 0 0\n1 0 0\n0 1 0\n0 0 1.00000000000000001e2\n3 0 1 2\n4 0 1 2 3\n"),
+      1e-13);
+  EXPECT_EQ(cut("a.stl", "solid a\nvertex 0 0 0.10000000000000000001E+1\nendsolid\n"), 1e-14);
+  EXPECT_EQ(cut("a.off", "OFF # 0.00000000000000000001e30\n3 1 0\n0 0 0.12345678901234567\n"),
+            1e-15);
+  EXPECT_EQ(cut("a.dae",
+                "<COLLADA><unit meter=\"0.0010000000000000000001e3\"/><!--\n"
+                "0.1234567890123456789e5 --><matrix>1 0 0 0.1234567890123456789e1\n"
+                "</matrix>"),
+            1e-14);
+  std::string binary(80, ' ');
+  binary += std::string(4, '\0');
+  EXPECT_EQ(cut("b.stl", binary), 0.0);
+  EXPECT_EQ(cut("x.gltf", "{}"), 1e-15);  // not read: numbers without an exponent
 }
 
 TEST_F(MeshTextCheck, LoadMeshRefusesWhatTheCheckRefuses) {

@@ -135,6 +135,8 @@ struct PendingNode {
   /// `transform`: what bounds how far assimp's rounding of them can move a vertex (roundingOf).
   Eigen::Matrix4d magnitude;
   double relative_error;  ///< e_v + (depth + 1) e_m (below)
+  /// E_d (below): how far the digits assimp drops can move `transform`'s entries.
+  Eigen::Matrix4d cut_error;
   std::string path;
   std::size_t depth;
 };
@@ -159,10 +161,6 @@ constexpr double kAiRealRoundoff = std::numeric_limits<ai_real>::epsilon() / 2.0
 /// exponent 10^e in ai_real and the product: at most 5 roundings. An OBJ vertex with a 4th
 /// number w is divided by it (x / w, both parsed): 11. 16 leaves room. A binary float is exact.
 constexpr double kCoordinateError = 16.0 * kAiRealRoundoff;
-/// ... and it reads at most 15 digits after the point, so a coordinate may also be off by
-/// 1e-15 in the file's unit (1e-15 of the mantissa, for numbers written with an exponent; a
-/// number written as 0.000000000000000123e20 is not covered).
-constexpr double kFractionDigitsError = 1e-15;
 /// e_m: one node's matrix. Its entries are parsed (a Collada <matrix>, a glTF node), and the root
 /// may be multiplied by the <unit> scale, itself parsed: about 13 roundings. A Collada node made
 /// of <translate>/<rotate>/<scale> elements is their product, computed by assimp in ai_real with
@@ -184,17 +182,34 @@ double relativeError(std::size_t depth, bool transforms_in_file) {
          (transforms_in_file ? static_cast<double>(depth + 1) * kNodeMatrixError : 0.0);
 }
 
+// The file's numbers may also have more than the 15 digits after the point that assimp reads:
+// each is then off by up to the file's fraction cut c (MeshTextNumbers), an absolute error, which
+// is bounded apart from the relative one. A node matrix's parsed entries (its top three rows: J
+// below is 1 there, 0 in the last row) are off by up to c J, so the chain P = M_0 ... M_d is off,
+// from the cuts, by at most E_d, where E_0 = c J and
+//   E_d = E_(d-1) (|M_d| + c J) + |M_0| ... |M_(d-1)| c J;
+// a vertex is then off by |P| [c; c; c; 0] + E_d [|v| + c; 1]. The factor 1.05 on this part
+// covers its products with the relative errors (at most 0.02 of it, as above).
+
 Eigen::Matrix4d flooredMagnitude(const Eigen::Matrix4d& m) {
   return m.cwiseAbs().cwiseMax(kSmallestNormal);
 }
 
-/// The bound above for one vertex v (as assimp holds it) under the chain `at`.
-double roundingOf(const aiVector3D& v, const PendingNode& at) {
-  auto magnitude = [](ai_real x) {
-    return std::max<double>(std::abs(x), kSmallestNormal) + kFractionDigitsError;
-  };
+/// c J.
+Eigen::Matrix4d parsedEntriesCut(double fraction_cut) {
+  Eigen::Matrix4d cut = Eigen::Matrix4d::Constant(fraction_cut);
+  cut.row(3).setZero();
+  return cut;
+}
+
+/// The bound above for one vertex v (as assimp holds it) under the chain `at`, with the file's
+/// fraction cut c.
+double roundingOf(const aiVector3D& v, const PendingNode& at, double fraction_cut) {
+  auto magnitude = [](ai_real x) { return std::max<double>(std::abs(x), kSmallestNormal); };
   const Eigen::Vector4d point(magnitude(v.x), magnitude(v.y), magnitude(v.z), 1.0);
-  return 1.01 * at.relative_error * (at.magnitude * point).head<3>().norm();
+  const Eigen::Vector4d cut(fraction_cut, fraction_cut, fraction_cut, 0.0);
+  return 1.01 * at.relative_error * (at.magnitude * point).head<3>().norm() +
+         1.05 * (at.magnitude * cut + at.cut_error * (point + cut)).head<3>().norm();
 }
 
 /// The distinct positions among a mesh's vertices. A binary STL (and assimp's OBJ reader) repeats
@@ -245,7 +260,7 @@ class DistinctPositions {
 };
 
 void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& at,
-                 const std::string& source, LoadedMesh& out) {
+                 double fraction_cut, const std::string& source, LoadedMesh& out) {
   if (mesh_index >= scene.mNumMeshes || scene.mMeshes[mesh_index] == nullptr) {
     throw InputError(source + ": node '" + at.path + "' references a missing mesh");
   }
@@ -284,7 +299,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
                          "' is not finite");
       }
       part.vertices.push_back(p);
-      part.rounding = std::max(part.rounding, roundingOf(v, at));
+      part.rounding = std::max(part.rounding, roundingOf(v, at, fraction_cut));
     }
   }
   if (part.triangles > 0) out.parts.push_back(std::move(part));
@@ -332,7 +347,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
   // No post-processing: the fit needs only the vertices that faces use, and assimp's own
   // triangulation asserts (aborting the process) on the empty faces of a truncated OFF file.
-  checkMeshText(source, source);
+  const double fraction_cut = checkMeshText(source, source).fraction_cut;
   const aiScene* scene = nullptr;
   std::string repair;
   {
@@ -356,9 +371,10 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   out.source = source;
   std::vector<PendingNode> stack;
   const bool transforms_in_file = formatHasTransforms(source);
+  const Eigen::Matrix4d matrix_cut = parsedEntriesCut(transforms_in_file ? fraction_cut : 0.0);
   const Eigen::Matrix4d root = toEigen(scene->mRootNode->mTransformation);
   stack.push_back({scene->mRootNode, root, flooredMagnitude(root),
-                   relativeError(0, transforms_in_file),
+                   relativeError(0, transforms_in_file), matrix_cut,
                    std::string(scene->mRootNode->mName.C_Str()), 0});
   std::size_t visited = 0;
   while (!stack.empty()) {
@@ -369,7 +385,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
       throw InputError(source + ": node '" + at.path + "' has a non-finite transform");
     }
     for (unsigned k = 0; k < at.node->mNumMeshes; ++k) {
-      addInstance(*scene, at.node->mMeshes[k], at, source, out);
+      addInstance(*scene, at.node->mMeshes[k], at, fraction_cut, source, out);
     }
     if (at.node->mNumChildren > 0 && at.depth + 1 > kMaxNodeDepth) {
       throw InputError(source + ": the node tree is deeper than " + std::to_string(kMaxNodeDepth));
@@ -379,8 +395,10 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
       const aiNode* child = at.node->mChildren[k];
       if (child == nullptr) continue;
       const Eigen::Matrix4d local = toEigen(child->mTransformation);
-      stack.push_back({child, at.transform * local, at.magnitude * flooredMagnitude(local),
+      const Eigen::Matrix4d magnitude = flooredMagnitude(local);
+      stack.push_back({child, at.transform * local, at.magnitude * magnitude,
                        relativeError(at.depth + 1, transforms_in_file),
+                       at.cut_error * (magnitude + matrix_cut) + at.magnitude * matrix_cut,
                        at.path + "/" + child->mName.C_Str(), at.depth + 1});
     }
   }

@@ -1,6 +1,8 @@
 #include "ssch/fit/mesh_text_check.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "ssch/file_extension.hpp"
+#include "ssch/fit/hull_points.hpp"
 #include "ssch/ssch.hpp"
 #include "ssch/utf8.hpp"
 
@@ -28,29 +31,52 @@ bool equalsIgnoringCase(std::string_view text, std::string_view word) {
   return true;
 }
 
-/// A number as fast_atoreal_move reads it in full (see the header).
-bool isNumber(std::string_view t) {
+/// A number's text as fast_atoreal_move reads it (see the header), in the parts that decide how
+/// faithfully it is read.
+struct NumberText {
+  std::size_t integer_digits = 0;   ///< significant digits before the point (no leading zeros)
+  std::size_t fraction_digits = 0;  ///< digits after the point
+  std::size_t exponent_digits = 0;  ///< significant digits of the exponent
+  double exponent = 0.0;            ///< the exponent's value (exact for up to 15 digits)
+};
+
+/// The parts of `t` if it is a number as fast_atoreal_move reads it in full (nan and inf have
+/// none).
+std::optional<NumberText> readNumber(std::string_view t) {
+  NumberText number;
   std::size_t i = 0;
   if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
   const std::string_view rest = t.substr(i);
   if (equalsIgnoringCase(rest, "nan") || equalsIgnoringCase(rest, "inf") ||
       equalsIgnoringCase(rest, "infinity")) {
-    return true;
+    return number;
   }
-  std::size_t digits = 0;
-  for (; i < t.size() && isDigit(t[i]); ++i) ++digits;
+  // Counts the digits from i on, and those after the leading zeros.
+  auto digits = [&](std::size_t& significant) {
+    const std::size_t start = i;
+    for (; i < t.size() && isDigit(t[i]); ++i) {
+      if (significant > 0 || t[i] != '0') ++significant;
+    }
+    return i - start;
+  };
+  const std::size_t integer = digits(number.integer_digits);
+  std::size_t fraction_significant = 0;
   if (i < t.size() && (t[i] == '.' || t[i] == ',')) {
-    for (++i; i < t.size() && isDigit(t[i]); ++i) ++digits;
+    ++i;
+    number.fraction_digits = digits(fraction_significant);
   }
-  if (digits == 0) return false;
+  if (integer + number.fraction_digits == 0) return std::nullopt;
   if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
     ++i;
+    const bool negative = i < t.size() && t[i] == '-';
     if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-    std::size_t exponent = 0;
-    for (; i < t.size() && isDigit(t[i]); ++i) ++exponent;
-    if (exponent == 0) return false;
+    const std::size_t start = i;
+    if (digits(number.exponent_digits) == 0) return std::nullopt;
+    number.exponent = std::strtod(std::string(t.substr(start, i - start)).c_str(), nullptr);
+    if (negative) number.exponent = -number.exponent;
   }
-  return i == t.size();
+  if (i != t.size()) return std::nullopt;
+  return number;
 }
 
 bool isSpace(char c) {
@@ -92,14 +118,6 @@ class Lines {
     out += '\'';
     return out;
   }
-  /// The first word of `list` that is not a number, or empty.
-  static std::string_view firstNonNumber(const std::vector<std::string_view>& list,
-                                         std::size_t from) {
-    for (std::size_t k = from; k < list.size(); ++k) {
-      if (!isNumber(list[k])) return list[k];
-    }
-    return {};
-  }
 
  private:
   std::ifstream in_;
@@ -108,8 +126,67 @@ class Lines {
   std::uint64_t number_ = 0;
 };
 
-void checkObj(const std::filesystem::path& file, const std::string& source) {
+/// fast_atoreal_move's limits (fast_atof.h, assimp 5.2): its strtoul10_64 returns 0 for an
+/// integer part or exponent that overflows 64 bits, or a wrapped value (its test misses some
+/// overflows); 19 significant digits never overflow.
+constexpr std::size_t kMostDigits = 19;
+/// It reads 15 digits after the point (AI_FAST_ATOF_RELAVANT_DECIMALS) and skips the rest.
+constexpr std::size_t kReadFractionDigits = 15;
+/// The longest number passed. The OBJ reader copies each word into a fixed buffer and reads the
+/// copy: measured on 5.2, 1.000...0e2 of 5,000 characters is read as 1 (of 1,100, as 100).
+constexpr std::size_t kLongestNumber = 256;
+
+/// Reads a file's numbers as fast_atoreal_move will: refuses those it misreads, and keeps the
+/// largest error of the digits it drops after the point (MeshTextNumbers::fraction_cut).
+class NumberReader {
+ public:
+  explicit NumberReader(const Lines& lines) : lines_(lines) {}
+
+  /// False if `word` is not a number; fails (at the current line) if assimp misreads it.
+  bool take(std::string_view word) {
+    const std::optional<NumberText> number = readNumber(word);
+    if (!number) return false;
+    if (word.size() > kLongestNumber) {
+      lines_.fail("a number of more than " + std::to_string(kLongestNumber) +
+                  " characters: " + Lines::quoted(word));
+    }
+    if (number->integer_digits > kMostDigits || number->exponent_digits > kMostDigits) {
+      lines_.fail("assimp misreads a number with more than " + std::to_string(kMostDigits) +
+                  " digits before its point or in its exponent: " + Lines::quoted(word));
+    }
+    if (number->fraction_digits > kReadFractionDigits) {
+      // The skipped digits are worth less than 10^-15 of the mantissa, which the exponent scales.
+      const double cut =
+          std::pow(10.0, number->exponent - static_cast<double>(kReadFractionDigits));
+      if (!(cut <= kMaxCoordinate)) {
+        lines_.fail(Lines::quoted(word) +
+                    " has more than 15 digits after its point, which assimp drops, and its "
+                    "exponent makes them worth more than 1e9 m");
+      }
+      fraction_cut_ = std::max(fraction_cut_, cut);
+    }
+    return true;
+  }
+
+  /// The first word of `list` from `from` on that is not a number, or empty; takes the numbers
+  /// before it.
+  std::string_view takeAll(const std::vector<std::string_view>& list, std::size_t from) {
+    for (std::size_t k = from; k < list.size(); ++k) {
+      if (!take(list[k])) return list[k];
+    }
+    return {};
+  }
+
+  double fractionCut() const { return fraction_cut_; }
+
+ private:
+  const Lines& lines_;
+  double fraction_cut_ = 0.0;
+};
+
+double checkObj(const std::filesystem::path& file, const std::string& source) {
   Lines lines(file, source);
+  NumberReader numbers(lines);
   while (lines.next()) {
     std::string_view line = lines.line();
     line = line.substr(0, line.find('#'));
@@ -117,15 +194,16 @@ void checkObj(const std::filesystem::path& file, const std::string& source) {
     if (list.empty() || list[0] != "v") continue;
     // A continued `v` line (a trailing backslash) is left to assimp: no exporter writes one.
     if (list.back() == "\\") continue;
-    const std::size_t numbers = list.size() - 1;
-    if (numbers != 3 && numbers != 4 && numbers != 6) {
+    const std::size_t count = list.size() - 1;
+    if (count != 3 && count != 4 && count != 6) {
       lines.fail("a vertex needs 3, 4 (x y z w) or 6 (x y z r g b) numbers, this one has " +
-                 std::to_string(numbers));
+                 std::to_string(count));
     }
-    if (const std::string_view bad = Lines::firstNonNumber(list, 1); !bad.empty()) {
+    if (const std::string_view bad = numbers.takeAll(list, 1); !bad.empty()) {
       lines.fail("a vertex coordinate is not a number: " + Lines::quoted(bad));
     }
   }
+  return numbers.fractionCut();
 }
 
 struct PlyElement {
@@ -167,10 +245,11 @@ std::optional<std::vector<PlyElement>> plyHeader(Lines& lines) {
   return std::nullopt;
 }
 
-void checkPly(const std::filesystem::path& file, const std::string& source) {
+double checkPly(const std::filesystem::path& file, const std::string& source) {
   Lines lines(file, source);
   const std::optional<std::vector<PlyElement>> elements = plyHeader(lines);
-  if (!elements) return;
+  if (!elements) return 0.0;  // binary: its floats are exact
+  NumberReader numbers(lines);
   for (const PlyElement& element : *elements) {
     for (std::uint64_t k = 0; k < element.count; ++k) {
       std::vector<std::string_view> list;
@@ -202,7 +281,7 @@ void checkPly(const std::filesystem::path& file, const std::string& source) {
                    std::to_string(element.count) + " needs " + std::to_string(needed) +
                    " numbers, the line has " + std::to_string(list.size()));
       }
-      if (const std::string_view bad = Lines::firstNonNumber(list, 0); !bad.empty()) {
+      if (const std::string_view bad = numbers.takeAll(list, 0); !bad.empty()) {
         lines.fail("not a number: " + Lines::quoted(bad));
       }
     }
@@ -210,6 +289,7 @@ void checkPly(const std::filesystem::path& file, const std::string& source) {
   while (lines.next()) {
     if (!words(lines.line()).empty()) lines.fail("more data than the header declares");
   }
+  return numbers.fractionCut();
 }
 
 /// Whether an STL file is binary: assimp's own test, its size is 84 + 50 x the triangle count at
@@ -225,21 +305,22 @@ bool isBinaryStl(const std::filesystem::path& file) {
   return std::filesystem::file_size(file) == 84 + 50 * std::uint64_t{triangles};
 }
 
-void checkAsciiStl(const std::filesystem::path& file, const std::string& source) {
-  if (isBinaryStl(file)) return;
+double checkAsciiStl(const std::filesystem::path& file, const std::string& source) {
+  if (isBinaryStl(file)) return 0.0;  // its floats are exact
   Lines lines(file, source);
+  NumberReader numbers(lines);
   bool first = true;
   std::string last_word;  // the first word of the last line that has one
   while (lines.next()) {
     const std::vector<std::string_view> list = words(lines.line());
     if (list.empty()) continue;
-    if (first && list[0] != "solid") return;  // not an ASCII STL: assimp says what it is
+    if (first && list[0] != "solid") return 0.0;  // not an ASCII STL: assimp says what it is
     first = false;
     if (list[0] == "vertex") {
       if (list.size() != 4) {
         lines.fail("a vertex needs 3 numbers, this one has " + std::to_string(list.size() - 1));
       }
-      if (const std::string_view bad = Lines::firstNonNumber(list, 1); !bad.empty()) {
+      if (const std::string_view bad = numbers.takeAll(list, 1); !bad.empty()) {
         lines.fail("a vertex coordinate is not a number: " + Lines::quoted(bad));
       }
     }
@@ -248,6 +329,19 @@ void checkAsciiStl(const std::filesystem::path& file, const std::string& source)
   if (!first && last_word != "endsolid") {
     throw InputError(source + ": the ASCII STL ends without 'endsolid' (truncated?)");
   }
+  return numbers.fractionCut();
+}
+
+/// OFF: every word of the file that is a number (the counts and the faces' indices too), with
+/// `#` comments left out.
+double checkOff(const std::filesystem::path& file, const std::string& source) {
+  Lines lines(file, source);
+  NumberReader numbers(lines);
+  while (lines.next()) {
+    std::string_view line = lines.line();
+    for (const std::string_view word : words(line.substr(0, line.find('#')))) numbers.take(word);
+  }
+  return numbers.fractionCut();
 }
 
 /// The value of attribute `name` in the tag text `tag` (quoted with " or '), if it is there.
@@ -268,56 +362,79 @@ std::optional<std::string_view> attribute(std::string_view tag, std::string_view
 }
 
 /// Every Collada <unit meter="..."> must be a positive, finite number: assimp scales the scene by
-/// it, and read -0.001 as a point reflection (a mirrored body) and "abc" as 1.
-void checkColladaUnits(const std::filesystem::path& file, const std::string& source) {
-  constexpr std::size_t kLongestTag = 4096;  // a <unit> tag longer than this is not looked at
+/// it, and read -0.001 as a point reflection (a mirrored body) and "abc" as 1. `tag` is a tag's
+/// text between its < and >.
+void checkColladaTag(std::string_view tag, const Lines& lines) {
+  if (tag.substr(0, 4) != "unit" || (tag.size() > 4 && !isSpace(tag[4]) && tag[4] != '/')) return;
+  const std::optional<std::string_view> meter = attribute(tag, "meter");
+  if (!meter) return;
+  const std::string value(*meter);
+  const double metres = readNumber(value) ? std::strtod(value.c_str(), nullptr) : 0.0;
+  if (!(metres > 0.0 && metres <= std::numeric_limits<double>::max())) {
+    lines.fail("<unit meter=" + Lines::quoted(value) +
+               ">: the unit must be a positive number of metres");
+  }
+}
+
+/// Collada: the <unit> tags, and the numbers of the elements' text (float arrays, matrices,
+/// translations, rotations and scales among them), which assimp reads with fast_atoreal_move.
+/// Tags and comments are not text; a word of the text that is not a number is left alone.
+double checkCollada(const std::filesystem::path& file, const std::string& source) {
+  constexpr std::size_t kLongestTag = 4096;  // a tag's text beyond this is not looked at
+  enum class In { kText, kTag, kComment };
   Lines lines(file, source);
-  std::string tag;  // an open <unit tag's text, while it spans lines
-  bool open = false;
+  NumberReader numbers(lines);
+  In in = In::kText;
+  std::string tag;         // the open tag's text, while it spans lines
+  std::size_t dashes = 0;  // the '-' just before, in a comment (it ends at "-->")
   while (lines.next()) {
-    std::string_view line = lines.line();
-    for (std::size_t from = 0; from <= line.size();) {
-      if (!open) {
-        const std::size_t at = line.find("<unit", from);
-        if (at == std::string_view::npos) break;
-        const std::size_t next = at + 5;
-        if (next < line.size() && !isSpace(line[next]) && line[next] != '/' && line[next] != '>') {
-          from = next;
-          continue;
+    const std::string_view line = lines.line();
+    std::size_t word = line.npos;  // where the text word being read starts (none spans lines)
+    for (std::size_t i = 0; i <= line.size(); ++i) {
+      const char c = i < line.size() ? line[i] : '\n';
+      if (in == In::kText) {
+        const bool ends_word = c == '<' || isSpace(c);
+        if (ends_word && word != line.npos) {
+          numbers.take(line.substr(word, i - word));
+          word = line.npos;
         }
-        open = true;
-        tag.clear();
-        from = next;
-      }
-      const std::size_t close = line.find('>', from);
-      tag.append(line.substr(from, close == std::string_view::npos ? line.npos : close - from));
-      if (close == std::string_view::npos) {
-        tag += '\n';
-        if (tag.size() > kLongestTag) open = false;
-        break;
-      }
-      open = false;
-      from = close + 1;
-      const std::optional<std::string_view> meter = attribute(tag, "meter");
-      if (!meter) continue;
-      const std::string value(*meter);
-      const double metres = isNumber(value) ? std::strtod(value.c_str(), nullptr) : 0.0;
-      if (!(metres > 0.0 && metres <= std::numeric_limits<double>::max())) {
-        lines.fail("<unit meter=" + Lines::quoted(value) +
-                   ">: the unit must be a positive number of metres");
+        if (!ends_word && word == line.npos) word = i;
+        if (c == '<') {
+          in = In::kTag;
+          tag.clear();
+        }
+      } else if (in == In::kTag) {
+        if (c == '>') {
+          checkColladaTag(tag, lines);
+          in = In::kText;
+        } else if (tag.size() < kLongestTag) {
+          tag += c;
+          if (tag == "!--") {
+            in = In::kComment;
+            dashes = 0;
+          }
+        }
+      } else {
+        if (c == '>' && dashes >= 2) in = In::kText;
+        dashes = c == '-' ? dashes + 1 : 0;
       }
     }
   }
+  return numbers.fractionCut();
 }
 
 }  // namespace
 
-void checkMeshText(const std::filesystem::path& file, const std::string& source) {
+MeshTextNumbers checkMeshText(const std::filesystem::path& file, const std::string& source) {
   const std::string extension = lowerExtension(file.string());
-  if (extension == ".obj") checkObj(file, source);
-  if (extension == ".ply") checkPly(file, source);
-  if (extension == ".stl") checkAsciiStl(file, source);
-  if (extension == ".dae") checkColladaUnits(file, source);
+  if (extension == ".obj") return {checkObj(file, source)};
+  if (extension == ".ply") return {checkPly(file, source)};
+  if (extension == ".stl") return {checkAsciiStl(file, source)};
+  if (extension == ".off") return {checkOff(file, source)};
+  if (extension == ".dae") return {checkCollada(file, source)};
+  // Not read here: 1e-15 covers a parser that cuts at 15 decimals, for numbers written without an
+  // exponent.
+  return {1e-15};
 }
 
 }  // namespace ssch::fit

@@ -65,7 +65,8 @@ struct MeshPart {
   /// that contains `vertices` contains the file's points once its radius grows by this
   /// (BodyPoints::rounding). The bound, derived in mesh_loader.cpp, is 16 float roundings of the
   /// vertex's coordinates (about 1e-6 x its distance from the origin) in formats without node
-  /// transforms (STL, OBJ, PLY, OFF), plus 64 per node level in formats with them.
+  /// transforms (STL, OBJ, PLY, OFF), plus 64 per node level in formats with them, plus what the
+  /// digits assimp drops after the 15th decimal can be worth (MeshTextNumbers::fraction_cut).
   double rounding = 0.0;
 };
 
