@@ -276,6 +276,28 @@ TEST(ModelJson, AnUnknownParentIsNamedWhenAFrameListedEarlierHangsBelowIt) {
   }
 }
 
+TEST(ModelJson, ValidateModelRefusesLengthsBeyondTheLimitInModelsBuiltInMemory) {
+  const Model valid = parseModel(kValid, "arm.json");
+  auto error = [](const Model& model) -> std::string {
+    try {
+      validateModel(model, "mem");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return {};
+  };
+  EXPECT_EQ(error(valid), "");
+  Model far = valid;
+  far.frames[1].origin.xyz.x() = -2e9;
+  EXPECT_EQ(error(far), "mem: /frames/1/origin/xyz: expected lengths within 1e9 m");
+  Model wide = valid;
+  wide.bodies[2].shape = Ssch({Vec3::Zero(), Vec3(1e300, 0, 0)}, 0.0);
+  EXPECT_EQ(error(wide), "mem: /bodies/2/points/1: expected lengths within 1e9 m");
+  Model fat = valid;
+  fat.bodies[0].shape = Ssch({Vec3::Zero()}, 1.5e9);
+  EXPECT_EQ(error(fat), "mem: /bodies/0/radius: expected a length within 1e9 m");
+}
+
 TEST(ModelJson, FrameTreesDeeperThanTheLimitAreRefused) {
   std::string frames = R"({"name": "f0"})";
   for (int i = 1; i <= kMaxFrameDepth + 1; ++i) {

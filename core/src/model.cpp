@@ -135,6 +135,9 @@ void validateModel(const Model& model, const std::string& source) {
     if (!frame.origin.xyz.allFinite() || !frame.origin.rpy.allFinite()) {
       fail(source, framePath(i) + "/origin", "expected finite numbers");
     }
+    if (frame.origin.xyz.cwiseAbs().maxCoeff() > kMaxModelLength) {
+      fail(source, framePath(i) + "/origin/xyz", "expected lengths within 1e9 m");
+    }
     if (frame.parent.empty()) ++roots;
     if (frame.joint) {
       validateJoint(*frame.joint, source, framePath(i) + "/joint");
@@ -205,6 +208,14 @@ void validateModel(const Model& model, const std::string& source) {
     }
     if (!frame_index.count(body.frame)) {
       fail(source, where + "/frame", "unknown frame " + quoted(body.frame));
+    }
+    for (std::size_t k = 0; k < body.shape.points().size(); ++k) {
+      if (body.shape.points()[k].cwiseAbs().maxCoeff() > kMaxModelLength) {
+        fail(source, where + "/points/" + std::to_string(k), "expected lengths within 1e9 m");
+      }
+    }
+    if (body.shape.radius() > kMaxModelLength) {
+      fail(source, where + "/radius", "expected a length within 1e9 m");
     }
   }
   for (std::size_t i = 0; i < model.ignore_pairs.size(); ++i) {

@@ -99,7 +99,8 @@ void applyDefaultSweeps(Model& model, const std::vector<bool>& has_sweep);
 /// Checks what the types alone cannot: unique frame, joint and body names; exactly one root; every
 /// parent exists; no cycles; depth <= kMaxFrameDepth; bodies on existing frames; ignore pairs name
 /// existing bodies; mimic masters exist, are not themselves mimics, and are not the joint itself;
-/// limits ordered; unit axes. Throws InputError whose message starts with `source`.
+/// limits ordered; unit axes; origin translations, body points and radii within kMaxModelLength.
+/// Throws InputError whose message starts with `source`.
 void validateModel(const Model& model, const std::string& source);
 
 }  // namespace ssch
