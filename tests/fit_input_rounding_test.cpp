@@ -244,6 +244,49 @@ std::array<Gmpzf, 4> transformed(const DecimalMatrix& m, const std::array<Gmpzf,
   return out;
 }
 
+/// A Collada file of one mesh whose float_array is `positions` (`count` points, every one used by
+/// a fan of triangles), placed by the nodes `nodes_open` ... `nodes_close` (instance_geometry goes
+/// between), with the asset's `unit` tag.
+std::string colladaText(const std::string& positions, std::size_t count, const std::string& unit,
+                        const std::string& nodes_open, const std::string& nodes_close) {
+  std::string triangles;
+  for (std::size_t i = 1; i + 1 < count; ++i) {
+    triangles += "0 " + std::to_string(i) + " " + std::to_string(i + 1) + " ";
+  }
+  return "<?xml version=\"1.0\"?>\n"
+         "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+         "<asset>" +
+         unit +
+         "<up_axis>Y_UP</up_axis></asset>\n"
+         "<library_geometries><geometry id=\"g\"><mesh>\n"
+         "<source id=\"p\"><float_array id=\"pa\" count=\"" +
+         std::to_string(3 * count) + "\">" + positions +
+         "</float_array><technique_common><accessor source=\"#pa\" count=\"" +
+         std::to_string(count) +
+         "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+         "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+         "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+         "<triangles count=\"" +
+         std::to_string(count - 2) +
+         "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>" + triangles +
+         "</p></triangles>\n"
+         "</mesh></geometry></library_geometries>\n"
+         "<library_visual_scenes><visual_scene id=\"s\">\n" +
+         nodes_open + "<instance_geometry url=\"#g\"/>" + nodes_close +
+         "\n</visual_scene></library_visual_scenes>\n"
+         "<scene><instance_visual_scene url=\"#s\"/></scene>\n"
+         "</COLLADA>\n";
+}
+
+/// The points as a float_array's text.
+std::string positionsText(const std::vector<IntegerPoint>& points, int k) {
+  std::string positions;
+  for (const IntegerPoint& p : points) {
+    positions += decimal(p[0], k) + " " + decimal(p[1], k) + " " + decimal(p[2], k) + " ";
+  }
+  return positions;
+}
+
 TEST_F(FitInputRounding, ColladaNodeTransformsAndUnitAreBounded) {
   // Two nested nodes with <matrix> transforms of decimal entries and a <unit> of millimetres:
   // the true point is unit x M_outer x M_inner x v, all decimals.
@@ -256,39 +299,12 @@ TEST_F(FitInputRounding, ColladaNodeTransformsAndUnitAreBounded) {
   const DecimalMatrix inner{
       {1000000, 0, 0, 1234567, 0, 707107, -707107, 7654321, 0, 707107, 707107, -3141592}, 6};
   const DecimalMatrix unit{{1000, 0, 0, 0, 0, 1000, 0, 0, 0, 0, 1000, 0}, 6};  // 0.001
-  std::string positions;
-  for (const IntegerPoint& p : points) {
-    positions +=
-        decimal(p[0], kDigits) + " " + decimal(p[1], kDigits) + " " + decimal(p[2], kDigits) + " ";
-  }
-  std::string triangles;
-  for (std::size_t i = 1; i + 1 < points.size(); ++i) {
-    triangles += "0 " + std::to_string(i) + " " + std::to_string(i + 1) + " ";
-  }
   const std::size_t count = points.size();
-  const std::string dae =
-      "<?xml version=\"1.0\"?>\n"
-      "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
-      "<asset><unit name=\"millimeter\" meter=\"0.001\"/><up_axis>Y_UP</up_axis></asset>\n"
-      "<library_geometries><geometry id=\"g\"><mesh>\n"
-      "<source id=\"p\"><float_array id=\"pa\" count=\"" +
-      std::to_string(3 * count) + "\">" + positions +
-      "</float_array><technique_common><accessor source=\"#pa\" count=\"" + std::to_string(count) +
-      "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
-      "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
-      "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
-      "<triangles count=\"" +
-      std::to_string(count - 2) + "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>" +
-      triangles +
-      "</p></triangles>\n"
-      "</mesh></geometry></library_geometries>\n"
-      "<library_visual_scenes><visual_scene id=\"s\">\n"
-      "<node id=\"outer\" name=\"outer\"><matrix>" +
-      outer.text() + "</matrix><node id=\"inner\" name=\"inner\"><matrix>" + inner.text() +
-      "</matrix><instance_geometry url=\"#g\"/></node></node>\n"
-      "</visual_scene></library_visual_scenes>\n"
-      "<scene><instance_visual_scene url=\"#s\"/></scene>\n"
-      "</COLLADA>\n";
+  const std::string dae = colladaText(
+      positionsText(points, kDigits), count, "<unit name=\"millimeter\" meter=\"0.001\"/>",
+      "<node id=\"outer\" name=\"outer\"><matrix>" + outer.text() +
+          "</matrix><node id=\"inner\" name=\"inner\"><matrix>" + inner.text() + "</matrix>",
+      "</node></node>");
   const LoadedMesh mesh = loadMesh(dir_.write("nodes.dae", dae));
   const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "nodes").front();
   ASSERT_EQ(piece.vertices.size(), count);
@@ -315,21 +331,10 @@ TEST_F(FitInputRounding, DigitsDroppedFromANodeMatrixAreBounded) {
   // A <matrix> translation of 0.123456789 m written as 0.000000000000123456789e12: assimp keeps
   // 0.123, so every vertex moves by 4.6e-4 m in x, which the bound must cover.
   const std::string dae =
-      "<?xml version=\"1.0\"?>\n"
-      "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
-      "<asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
-      "<library_geometries><geometry id=\"g\"><mesh>\n"
-      "<source id=\"p\"><float_array id=\"pa\" count=\"12\">0 0 0 0.5 0 0 0 0.5 0 0 0 0.5"
-      "</float_array><technique_common><accessor source=\"#pa\" count=\"4\" stride=\"3\">"
-      "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
-      "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
-      "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
-      "<triangles count=\"2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
-      "<p>0 1 2 0 2 3</p></triangles>\n</mesh></geometry></library_geometries>\n"
-      "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><matrix>"
-      "1 0 0 0.000000000000123456789e12 0 1 0 0 0 0 1 0 0 0 0 1</matrix>"
-      "<instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
-      "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+      colladaText("0 0 0 0.5 0 0 0 0.5 0 0 0 0.5", 4, "<unit meter=\"1\"/>",
+                  "<node id=\"n\"><matrix>1 0 0 0.000000000000123456789e12 0 1 0 0 0 0 1 0 0 0 "
+                  "0 1</matrix>",
+                  "</node>");
   const MeshPiece piece =
       splitMesh(loadMesh(dir_.write("cut.dae", dae)), SplitMode::kFile, "cut").front();
   ASSERT_EQ(piece.vertices.size(), 4u);
@@ -337,6 +342,34 @@ TEST_F(FitInputRounding, DigitsDroppedFromANodeMatrixAreBounded) {
   EXPECT_GT(error, 4e-4);  // assimp did drop the digits
   EXPECT_GE(piece.rounding, error);
   EXPECT_LT(piece.rounding, 0.01);
+}
+
+TEST_F(FitInputRounding, ColladaTransformElementsAreBoundedHoweverTheyStack) {
+  // Node transforms made of elements that compose to the identity, so the true points are the
+  // float_array's decimals; assimp multiplies them in float, with sinf and cosf of each angle.
+  constexpr int kDigits = 6;
+  const std::vector<IntegerPoint> points =
+      ellipsoidPoints(200, {0.31, 0.12, 0.07}, {0.4, -0.2, 0.9}, kDigits, 17);
+  std::string turns;  // eight turns of 3690 degrees: 82 full turns
+  for (int i = 0; i < 8; ++i) turns += "<rotate sid=\"r\">0 0 1 3690</rotate>\n";
+  const std::vector<std::string> stacks = {
+      turns,
+      "<rotate>0.6 0 0.8 36000</rotate>",
+      "<translate>1000 0 0</translate><rotate>0 0 1 360</rotate><translate>-1000 0 0</translate>",
+      "<rotate>1 0 0 120</rotate><rotate>1 0 0 120</rotate><rotate>1 0 0 120</rotate>",
+  };
+  for (const std::string& stack : stacks) {
+    const std::string dae =
+        colladaText(positionsText(points, kDigits), points.size(), "<unit meter=\"1\"/>",
+                    "<node id=\"n\">" + stack, "</node>");
+    const MeshPiece piece =
+        splitMesh(loadMesh(dir_.write("stack.dae", dae)), SplitMode::kFile, "stack").front();
+    EXPECT_LT(piece.rounding, 0.1) << stack;  // a bound, not a give-up
+    const Outside outside =
+        fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
+    EXPECT_EQ(outside.with_bound, 0u) << stack;
+    EXPECT_GT(outside.without_bound, 0u) << stack;
+  }
 }
 
 TEST_F(FitInputRounding, UrdfScaleAndOriginKeepTheBound) {

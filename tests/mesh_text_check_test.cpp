@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <numbers>
 #include <string>
 
 #include "ssch/fit/mesh_loader.hpp"
@@ -199,13 +201,80 @@ TEST_F(MeshTextCheck, TheFractionCutIsWhatTheDroppedDigitsCanBeWorth) {
             1e-15);
   EXPECT_EQ(cut("a.dae",
                 "<COLLADA><unit meter=\"0.0010000000000000000001e3\"/><!--\n"
-                "0.1234567890123456789e5 --><matrix>1 0 0 0.1234567890123456789e1\n"
+                "0.1234567890123456789e5 --><matrix>1 0 0 0.1234567890123456789e1 0 1 0 0 0 0 1 0 "
+                "0 0 0 1\n"
                 "</matrix>"),
             1e-14);
   std::string binary(80, ' ');
   binary += std::string(4, '\0');
   EXPECT_EQ(cut("b.stl", binary), 0.0);
   EXPECT_EQ(cut("x.gltf", "{}"), 1e-15);  // not read: numbers without an exponent
+}
+
+TEST_F(MeshTextCheck, ColladaNodeTransformsAssimpMisreadsAreRefused) {
+  auto node = [](const std::string& elements) {
+    return "<COLLADA><library_visual_scenes><visual_scene>\n<node id=\"n\">\n" + elements +
+           "\n<instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>";
+  };
+  EXPECT_EQ(error("axis.dae", node("<rotate>0 0 2 90</rotate>")),
+            "axis.dae: line 3: a <rotate> axis must be a unit vector (assimp does not normalize "
+            "it), this one's length is 2.000000");
+  EXPECT_EQ(error("few.dae", node("<translate>1 2</translate>")),
+            "few.dae: line 3: a <translate> needs 3 numbers, this one has 2");
+  EXPECT_NE(
+      error("empty.dae", node("<rotate/>")).find("a <rotate> needs 4 numbers, this one has 0"),
+      std::string::npos);
+  EXPECT_EQ(error("projective.dae", node("<matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1</matrix>")),
+            "projective.dae: line 3: a node <matrix>'s last row must be 0 0 0 1 (the fit reads "
+            "affine maps)");
+  EXPECT_NE(
+      error("skew.dae", node("<skew>45 1 0 0 0 1 0</skew>")).find("<skew> transforms are not read"),
+      std::string::npos);
+  EXPECT_NE(error("lookat.dae", node("<lookat>0 0 1 0 0 0 0 1 0</lookat>")).find("<lookat>"),
+            std::string::npos);
+  EXPECT_NE(error("far.dae", node("<rotate>0 0 1 1e9</rotate>")).find("turn too far"),
+            std::string::npos);
+}
+
+TEST_F(MeshTextCheck, ColladaNodeErrorIsTheLargestOverTheNodesOfSeveralElementsOrARotation) {
+  auto errorOf = [&](const std::string& name, const std::string& nodes) {
+    return checkMeshText(dir_.write(name, "<COLLADA><visual_scene>" + nodes + "</visual_scene>"),
+                         name)
+        .node_error;
+  };
+  const std::string geometry = "<instance_geometry url=\"#g\"/>";
+  // One matrix, translation or scale a node: covered by the loader's e_m, nothing here.
+  EXPECT_EQ(errorOf("one.dae",
+                    "<node><matrix>1 0 0 5 0 1 0 0 0 0 1 0 0 0 0 1</matrix>"
+                    "<node><translate>1 2 3</translate><node><scale>2 2 2</scale>" +
+                        geometry + "</node></node></node>"),
+            Eigen::Matrix4d::Zero());
+  const double u = std::numeric_limits<float>::epsilon() / 2.0;
+  const Eigen::Matrix4d turn =
+      errorOf("turn.dae", "<node><rotate>0 0 1 180</rotate>" + geometry + "</node>");
+  // (32 + 32 pi) u and one product's 12 u in the linear part, nothing in the translation or the
+  // last row.
+  EXPECT_NEAR(turn(0, 1), (32.0 + 32.0 * std::numbers::pi) * u + 12.0 * u, 1e-12);
+  EXPECT_EQ(turn(0, 3), 0.0);
+  EXPECT_EQ(turn.row(3), Eigen::RowVector4d::Zero());
+  // A rotation then a translation: the lever arm shows in the translation's error; the largest
+  // over the nodes is taken entry by entry.
+  const Eigen::Matrix4d lever =
+      errorOf("lever.dae", "<node><rotate>0 0 1 180</rotate>" + geometry +
+                               "</node><node><rotate>0 1 0 90</rotate><translate>100 0 0"
+                               "</translate>" +
+                               geometry + "</node>");
+  EXPECT_GT(lever(0, 3), 100 * 32.0 * u);
+  EXPECT_EQ(lever(0, 1), turn(0, 1));
+  // A parent's elements count for the geometry of its children; a camera's do not count.
+  EXPECT_EQ(
+      errorOf("parent.dae", "<node><rotate>0 0 1 180</rotate><node>" + geometry + "</node></node>"),
+      turn);
+  EXPECT_EQ(errorOf("camera.dae",
+                    "<node><translate>7 -6 5</translate><rotate>0 0 1 46</rotate>"
+                    "<instance_camera url=\"#c\"/></node>"),
+            Eigen::Matrix4d::Zero());
+  EXPECT_EQ(errorOf("none.obj", "v 0 0 0\n"), Eigen::Matrix4d::Zero());
 }
 
 TEST_F(MeshTextCheck, LoadMeshRefusesWhatTheCheckRefuses) {

@@ -163,8 +163,9 @@ constexpr double kAiRealRoundoff = std::numeric_limits<ai_real>::epsilon() / 2.0
 constexpr double kCoordinateError = 16.0 * kAiRealRoundoff;
 /// e_m: one node's matrix. Its entries are parsed (a Collada <matrix>, a glTF node), and the root
 /// may be multiplied by the <unit> scale, itself parsed: about 13 roundings. A Collada node made
-/// of <translate>/<rotate>/<scale> elements is their product, computed by assimp in ai_real with
-/// sines and cosines: 64 covers a few such elements; a longer stack in one node can exceed it.
+/// of several <translate>/<rotate>/<scale>/<matrix> elements, or of a <rotate>, is their product,
+/// computed by assimp in ai_real with sines and cosines: the text check bounds those apart
+/// (MeshTextNumbers::node_error), as absolute errors of the entries (E_d below).
 constexpr double kNodeMatrixError = 64.0 * kAiRealRoundoff;
 constexpr double kSmallestNormal = std::numeric_limits<ai_real>::min();
 static_assert((kMaxNodeDepth + 1) * kNodeMatrixError <= 0.02, "the factor 1.01 above");
@@ -185,9 +186,10 @@ double relativeError(std::size_t depth, bool transforms_in_file) {
 // The file's numbers may also have more than the 15 digits after the point that assimp reads:
 // each is then off by up to the file's fraction cut c (MeshTextNumbers), an absolute error, which
 // is bounded apart from the relative one. A node matrix's parsed entries (its top three rows: J
-// below is 1 there, 0 in the last row) are off by up to c J, so the chain P = M_0 ... M_d is off,
-// from the cuts, by at most E_d, where E_0 = c J and
-//   E_d = E_(d-1) (|M_d| + c J) + |M_0| ... |M_(d-1)| c J;
+// below is 1 there, 0 in the last row) are off by up to C = c J + N, with N the Collada node
+// composition's error (MeshTextNumbers::node_error), so the chain P = M_0 ... M_d is off, from
+// these, by at most E_d, where E_0 = C and
+//   E_d = E_(d-1) (|M_d| + C) + |M_0| ... |M_(d-1)| C;
 // a vertex is then off by |P| [c; c; c; 0] + E_d [|v| + c; 1]. The factor 1.05 on this part
 // covers its products with the relative errors (at most 0.02 of it, as above).
 
@@ -347,7 +349,8 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, !options.collada_up_axis);
   // No post-processing: the fit needs only the vertices that faces use, and assimp's own
   // triangulation asserts (aborting the process) on the empty faces of a truncated OFF file.
-  const double fraction_cut = checkMeshText(source, source).fraction_cut;
+  const MeshTextNumbers text = checkMeshText(source, source);
+  const double fraction_cut = text.fraction_cut;
   const aiScene* scene = nullptr;
   std::string repair;
   {
@@ -371,7 +374,9 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   out.source = source;
   std::vector<PendingNode> stack;
   const bool transforms_in_file = formatHasTransforms(source);
-  const Eigen::Matrix4d matrix_cut = parsedEntriesCut(transforms_in_file ? fraction_cut : 0.0);
+  const Eigen::Matrix4d matrix_cut =
+      transforms_in_file ? Eigen::Matrix4d(parsedEntriesCut(fraction_cut) + text.node_error)
+                         : Eigen::Matrix4d::Zero();
   const Eigen::Matrix4d root = toEigen(scene->mRootNode->mTransformation);
   stack.push_back({scene->mRootNode, root, flooredMagnitude(root),
                    relativeError(0, transforms_in_file), matrix_cut,

@@ -7,9 +7,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string_view>
 #include <vector>
+
+#include <assimp/defs.h>
 
 #include "ssch/file_extension.hpp"
 #include "ssch/fit/hull_points.hpp"
@@ -376,14 +379,185 @@ void checkColladaTag(std::string_view tag, const Lines& lines) {
   }
 }
 
-/// Collada: the <unit> tags, and the numbers of the elements' text (float arrays, matrices,
-/// translations, rotations and scales among them), which assimp reads with fast_atoreal_move.
-/// Tags and comments are not text; a word of the text that is not a number is left alone.
-double checkCollada(const std::filesystem::path& file, const std::string& source) {
+/// The name of the tag whose text (between < and >) is `tag`: "node", "/node", "rotate", ...
+std::string_view tagName(std::string_view tag) {
+  std::size_t end = 0;
+  while (end < tag.size() && !isSpace(tag[end]) && (tag[end] != '/' || end == 0)) ++end;
+  return tag.substr(0, end);
+}
+
+/// Norm bounds on an affine map x -> L x + t that assimp computes in ai_real, and on how far the
+/// computed L and t can be from the file's: ||L|| <= linear, ||t|| <= offset (spectral and
+/// Euclidean norms), ||dL|| <= linear_error, ||dt|| <= offset_error.
+struct AffineBound {
+  double linear = 1.0;
+  double offset = 0.0;
+  double linear_error = 0.0;
+  double offset_error = 0.0;
+};
+
+/// The bound of assimp's `res *= x` (ColladaParser: a 4 x 4 product in ai_real), to first order.
+/// The product's own rounding is at most 4 u |L_res| |L_x| entrywise (4 terms a dot product),
+/// whose spectral norm is at most 3 x 4 u ||L_res|| ||L_x|| (||.|| of |A| <= sqrt 3 ||A|| in 3-D).
+AffineBound compose(const AffineBound& res, const AffineBound& x, double u) {
+  AffineBound out;
+  out.linear = res.linear * x.linear;
+  out.offset = res.linear * x.offset + res.offset;
+  out.linear_error =
+      res.linear_error * x.linear + res.linear * x.linear_error + 12.0 * u * out.linear;
+  out.offset_error = res.linear_error * x.offset + res.linear * x.offset_error + res.offset_error +
+                     12.0 * u * out.offset;
+  return out;
+}
+
+/// How far assimp's composition of a Collada node's transform elements can move the node's
+/// matrix entries (MeshTextNumbers::node_error). assimp's ColladaParser multiplies a node's
+/// <translate>, <rotate>, <scale> and <matrix> elements in ai_real, in file order, building each
+/// <rotate> with sinf and cosf of its angle in radians: measured on 5.2, eight <rotate>s of 3690
+/// degrees about z, a full turn in all, moved a vertex 1 m out by 5.7e-5 m, 6.6 times the bound
+/// of one parsed matrix. The bound is norm-wise (AffineBound, compose) and starts from each
+/// element's own:
+///  - a <translate>, <scale> or <matrix>: its parsed numbers, 5 u relative each (u = ai_real's
+///    unit roundoff), so 5 u ||t||, 5 u max |s|, 5 u ||L||_F;
+///  - a <rotate> of angle a (radians) about a unit axis: each entry is off absolutely by sinf's or
+///    cosf's error, 1 - cosf and the axis products (8 u), and by the angle's conversion (the parse,
+///    pi in float, a product and a quotient) times |a|, 8 |a| u; the spectral norm of the 3 x 3
+///    error is at most 3 times the entries', and 32 + 32 |a| u leaves room.
+/// An entry of the node's matrix is then off by at most ||dL|| (linear part) or ||dt||
+/// (translation). A node of one <translate>, <scale> or <matrix> is covered by the loader's e_m
+/// already and adds nothing here, and neither does a node with no geometry in it or below it (a
+/// camera or a lamp): on baxter's head DAE, Blender's camera node 11 units out made the bound
+/// 1.7e-4 m, against 5.6e-6 m without it.
+class ColladaNodeErrors {
+ public:
+  explicit ColladaNodeErrors(const Lines& lines) : lines_(lines) {}
+
+  /// A start tag `name` (or an end tag "/name").
+  void tag(std::string_view name) {
+    if (name == "node" || name == "/node" || name.starts_with("instance_")) endStack();
+    if (name == "node") open_.emplace_back();
+    if (name == "instance_geometry" || name == "instance_controller" || name == "instance_node") {
+      for (OpenNode& node : open_) node.holds_geometry = true;
+    }
+    if (name == "/node" && !open_.empty()) {
+      if (open_.back().holds_geometry) largest_ = largest_.cwiseMax(open_.back().error);
+      open_.pop_back();
+    }
+    if (open_.empty()) return;  // assimp reads transforms in nodes only
+    if (name == "lookat" || name == "skew") {
+      std::string what(1, '<');  // appended: GCC 12 warns falsely (-Wrestrict) on "<" + string
+      what += name;
+      what +=
+          "> transforms are not read: assimp's reading of them is not bounded (<skew> "
+          "aborts it)";
+      lines_.fail(what);
+    }
+    if (name == "translate" || name == "rotate" || name == "scale" || name == "matrix") {
+      element_ = std::string(name);
+      values_.clear();
+    } else if (!element_.empty() && name.size() == element_.size() + 1 && name[0] == '/' &&
+               name.substr(1) == element_) {
+      addElement();
+      element_.clear();
+    }
+  }
+
+  /// A number of the text; kept if it is inside a transform element.
+  void number(std::string_view word) {
+    if (!element_.empty()) values_.push_back(std::strtod(std::string(word).c_str(), nullptr));
+  }
+
+  /// The entrywise largest error over the file's nodes with geometry (after the last tag).
+  const Eigen::Matrix4d& largest() const { return largest_; }
+
+ private:
+  static constexpr double kU = std::numeric_limits<ai_real>::epsilon() / 2.0;
+
+  void addElement() {
+    const std::size_t needed = element_ == "matrix" ? 16 : element_ == "rotate" ? 4 : 3;
+    if (values_.size() != needed) {
+      std::string what = "a <";
+      what += element_;
+      what += "> needs " + std::to_string(needed) + " numbers, this one has " +
+              std::to_string(values_.size());
+      lines_.fail(what);
+    }
+    const Eigen::Map<const Eigen::Vector3d> first(values_.data());
+    AffineBound x;
+    if (element_ == "translate") {
+      x.offset = first.norm();
+      x.offset_error = 5.0 * kU * x.offset;
+    } else if (element_ == "scale") {
+      x.linear = first.cwiseAbs().maxCoeff();
+      x.linear_error = 5.0 * kU * x.linear;
+    } else if (element_ == "matrix") {
+      const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> m(values_.data());
+      if (m(3, 0) != 0.0 || m(3, 1) != 0.0 || m(3, 2) != 0.0 || m(3, 3) != 1.0) {
+        lines_.fail("a node <matrix>'s last row must be 0 0 0 1 (the fit reads affine maps)");
+      }
+      x.linear = m.topLeftCorner<3, 3>().norm();  // Frobenius, >= spectral
+      x.offset = m.topRightCorner<3, 1>().norm();
+      x.linear_error = 5.0 * kU * x.linear;
+      x.offset_error = 5.0 * kU * x.offset;
+    } else {
+      const double axis = first.norm();
+      if (!(std::abs(axis - 1.0) <= 1e-6)) {
+        lines_.fail(
+            "a <rotate> axis must be a unit vector (assimp does not normalize it), this "
+            "one's length is " +
+            std::to_string(axis));
+      }
+      x.linear_error = (32.0 + 32.0 * std::abs(values_[3]) * std::numbers::pi / 180.0) * kU;
+      has_rotate_ = true;
+    }
+    node_ = compose(node_, x, kU);
+    ++elements_;
+  }
+
+  /// The elements of the innermost open node end (at its first child or its end).
+  void endStack() {
+    if (!open_.empty() && (elements_ > 1 || has_rotate_)) {
+      const bool finite = std::isfinite(node_.linear_error) && std::isfinite(node_.offset_error);
+      if (!finite || node_.linear_error > 0.01 * node_.linear) {
+        lines_.fail(
+            "a node's transform elements turn too far, or are too many, for assimp's "
+            "float arithmetic");
+      }
+      Eigen::Matrix4d error = Eigen::Matrix4d::Zero();
+      error.topLeftCorner<3, 3>().setConstant(node_.linear_error);
+      error.topRightCorner<3, 1>().setConstant(node_.offset_error);
+      open_.back().error = error;
+    }
+    node_ = AffineBound{};
+    has_rotate_ = false;
+    elements_ = 0;
+  }
+
+  struct OpenNode {
+    Eigen::Matrix4d error = Eigen::Matrix4d::Zero();  ///< of its own elements
+    bool holds_geometry = false;                      ///< in it or below it
+  };
+
+  const Lines& lines_;
+  std::vector<OpenNode> open_;  ///< the nodes open at the current tag, outermost first
+  std::string element_;         ///< the open transform element, or empty
+  std::vector<double> values_;
+  AffineBound node_;  ///< the innermost open node's elements so far
+  bool has_rotate_ = false;
+  std::size_t elements_ = 0;
+  Eigen::Matrix4d largest_ = Eigen::Matrix4d::Zero();
+};
+
+/// Collada: the <unit> tags, the numbers of the elements' text (float arrays, matrices,
+/// translations, rotations and scales among them), which assimp reads with fast_atoreal_move, and
+/// the nodes' transform elements (ColladaNodeErrors). Tags and comments are not text; a word of
+/// the text that is not a number is left alone.
+MeshTextNumbers checkCollada(const std::filesystem::path& file, const std::string& source) {
   constexpr std::size_t kLongestTag = 4096;  // a tag's text beyond this is not looked at
   enum class In { kText, kTag, kComment };
   Lines lines(file, source);
   NumberReader numbers(lines);
+  ColladaNodeErrors nodes(lines);
   In in = In::kText;
   std::string tag;         // the open tag's text, while it spans lines
   std::size_t dashes = 0;  // the '-' just before, in a comment (it ends at "-->")
@@ -395,7 +569,8 @@ double checkCollada(const std::filesystem::path& file, const std::string& source
       if (in == In::kText) {
         const bool ends_word = c == '<' || isSpace(c);
         if (ends_word && word != line.npos) {
-          numbers.take(line.substr(word, i - word));
+          const std::string_view text = line.substr(word, i - word);
+          if (numbers.take(text)) nodes.number(text);
           word = line.npos;
         }
         if (!ends_word && word == line.npos) word = i;
@@ -406,6 +581,12 @@ double checkCollada(const std::filesystem::path& file, const std::string& source
       } else if (in == In::kTag) {
         if (c == '>') {
           checkColladaTag(tag, lines);
+          nodes.tag(tagName(tag));
+          if (!tag.empty() && tag.back() == '/') {
+            std::string end(1, '/');
+            end += tagName(tag);
+            nodes.tag(end);
+          }
           in = In::kText;
         } else if (tag.size() < kLongestTag) {
           tag += c;
@@ -420,7 +601,7 @@ double checkCollada(const std::filesystem::path& file, const std::string& source
       }
     }
   }
-  return numbers.fractionCut();
+  return {numbers.fractionCut(), nodes.largest()};
 }
 
 }  // namespace
@@ -431,7 +612,7 @@ MeshTextNumbers checkMeshText(const std::filesystem::path& file, const std::stri
   if (extension == ".ply") return {checkPly(file, source)};
   if (extension == ".stl") return {checkAsciiStl(file, source)};
   if (extension == ".off") return {checkOff(file, source)};
-  if (extension == ".dae") return {checkCollada(file, source)};
+  if (extension == ".dae") return checkCollada(file, source);
   // Not read here: 1e-15 covers a parser that cuts at 15 decimals, for numbers written without an
   // exponent.
   return {1e-15};

@@ -28,6 +28,8 @@
 // (MeshPart::rounding).
 #pragma once
 
+#include <Eigen/Core>
+
 #include <filesystem>
 #include <string>
 
@@ -40,6 +42,10 @@ struct MeshTextNumbers {
   /// one). 0 if no number has more than 15; 1e-15 for a format not read here (glTF, 3MF, the
   /// others), which covers numbers written without an exponent.
   double fraction_cut = 0.0;
+  /// Collada: how far assimp's composition of a node's transform elements (several, or a
+  /// <rotate>) can move the node matrix's entries, the entrywise largest over the file's nodes
+  /// (derived in mesh_text_check.cpp); zero for other formats.
+  Eigen::Matrix4d node_error = Eigen::Matrix4d::Zero();
 };
 
 /// Checks `file` as its extension says (.obj, .ply, .stl, .off, .dae; any case); other formats
