@@ -153,69 +153,71 @@ Outside fitAndCount(const std::vector<Vec3>& vertices, double rounding,
 
 class FitInputRounding : public ::testing::Test {
  protected:
+  /// The points written as the OBJ `name` (decimals with exponent e), read by the loader.
+  MeshPiece loadObj(const std::string& name, const std::vector<IntegerPoint>& points, int k,
+                    int e = 0) {
+    const LoadedMesh mesh = loadMesh(dir_.write(name, objText(points, k, e)));
+    return splitMesh(mesh, SplitMode::kFile, name).front();
+  }
+
+  /// Fits `piece`, and checks that no true point N / 10^k lies outside with its bound, and that
+  /// some do without it (the oracle can tell).
+  static void expectContained(const MeshPiece& piece, const std::vector<IntegerPoint>& points,
+                              int k) {
+    const Outside outside =
+        fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(k));
+    EXPECT_EQ(outside.with_bound, 0u);
+    EXPECT_GT(outside.without_bound, 0u);
+  }
+
   test::ScratchDir dir_{"fit_input_rounding_test"};
 };
 
+/// An OBJ of seeded ellipsoid points written as decimals, and what its bound must be.
+struct ObjCase {
+  const char* name;
+  std::size_t count;
+  std::array<double, 3> axes;
+  std::array<double, 3> centre;
+  int digits;    ///< after the point
+  int exponent;  ///< written with this exponent (decimal), or 0
+  std::uint64_t seed;
+  double least_bound;
+  double most_bound;
+};
+
 TEST_F(FitInputRounding, ObjDecimalsAreInsideTheFit) {
-  constexpr int kDigits = 9;  // nanometres, as CAD exporters write metres
-  const std::vector<IntegerPoint> points =
-      ellipsoidPoints(300, {0.31, 0.12, 0.07}, {0.4, -0.2, 0.9}, kDigits, 11);
-  const LoadedMesh mesh = loadMesh(dir_.write("ellipsoid.obj", objText(points, kDigits)));
-  const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "ellipsoid").front();
-  // A few float ulps of the largest coordinate (about 1.1 m from the origin).
-  EXPECT_GT(piece.rounding, 1e-8);
-  EXPECT_LT(piece.rounding, 1e-5);
-  const Outside outside =
-      fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
-  EXPECT_EQ(outside.with_bound, 0u);
-  EXPECT_GT(outside.without_bound, 0u);  // the oracle sees the float rounding
-}
-
-TEST_F(FitInputRounding, FarFromTheOriginFloatIsCoarse) {
-  // At 1e5 m a float's ulp is 7.8 mm: the rounding bound is that large, and still holds.
-  constexpr int kDigits = 6;
-  const std::vector<IntegerPoint> points =
-      ellipsoidPoints(200, {0.5, 0.3, 0.2}, {1e5, 2e4, -3e4}, kDigits, 12);
-  const LoadedMesh mesh = loadMesh(dir_.write("far.obj", objText(points, kDigits)));
-  const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "far").front();
-  EXPECT_GT(piece.rounding, 1e-3);
-  const Outside outside =
-      fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
-  EXPECT_EQ(outside.with_bound, 0u);
-  EXPECT_GT(outside.without_bound, 0u);
-}
-
-TEST_F(FitInputRounding, DigitsAssimpDropsAfterThe15thDecimalAreBounded) {
-  // Written with 12 zeros after the point and e12, each coordinate keeps 3 significant digits in
-  // assimp (0.000000000000123456789e12 is read as 0.123): the file's fraction cut, 10^(12 - 15),
-  // is then the bound's largest part.
-  constexpr int kDigits = 9;
-  const std::vector<IntegerPoint> points =
-      ellipsoidPoints(200, {0.31, 0.12, 0.07}, {0.4, -0.2, 0.9}, kDigits, 15);
-  const LoadedMesh mesh = loadMesh(dir_.write("cut.obj", objText(points, kDigits, 12)));
-  const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "cut").front();
-  EXPECT_GT(piece.rounding, 1e-3);
-  EXPECT_LT(piece.rounding, 2e-3);
-  const Outside outside =
-      fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
-  EXPECT_EQ(outside.with_bound, 0u);
-  EXPECT_GT(outside.without_bound, 0u);
-}
-
-TEST_F(FitInputRounding, TheDroppedDigitsOfATinyBodyAreBounded) {
-  // A body 1e-10 m across written with 21 decimals: assimp keeps 15, an absolute error of up to
-  // 1e-15 m, which is 1e-5 of the coordinates, ten times float's relative rounding.
-  constexpr int kDigits = 21;
-  const std::vector<IntegerPoint> points =
-      ellipsoidPoints(200, {3.1e-11, 1.2e-11, 0.7e-11}, {4e-11, -2e-11, 9e-11}, kDigits, 16);
-  const LoadedMesh mesh = loadMesh(dir_.write("tiny.obj", objText(points, kDigits)));
-  const MeshPiece piece = splitMesh(mesh, SplitMode::kFile, "tiny").front();
-  EXPECT_GT(piece.rounding, 1e-15);
-  EXPECT_LT(piece.rounding, 3e-15);
-  const Outside outside =
-      fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
-  EXPECT_EQ(outside.with_bound, 0u);
-  EXPECT_GT(outside.without_bound, 0u);
+  const ObjCase cases[] = {
+      // Nanometres, as CAD exporters write metres: a few float ulps of the largest coordinate
+      // (about 1.1 m from the origin).
+      {"ellipsoid.obj", 300, {0.31, 0.12, 0.07}, {0.4, -0.2, 0.9}, 9, 0, 11, 1e-8, 1e-5},
+      // At 1e5 m a float's ulp is 7.8 mm: the rounding bound is that large, and still holds.
+      {"far.obj", 200, {0.5, 0.3, 0.2}, {1e5, 2e4, -3e4}, 6, 0, 12, 1e-3, 1.0},
+      // Written with 12 zeros after the point and e12, each coordinate keeps 3 significant digits
+      // in assimp (0.000000000000123456789e12 is read as 0.123): the file's fraction cut,
+      // 10^(12 - 15), is then the bound's largest part.
+      {"cut.obj", 200, {0.31, 0.12, 0.07}, {0.4, -0.2, 0.9}, 9, 12, 15, 1e-3, 2e-3},
+      // A body 1e-10 m across written with 21 decimals: assimp keeps 15, an absolute error of up
+      // to 1e-15 m, which is 1e-5 of the coordinates, ten times float's relative rounding.
+      {"tiny.obj",
+       200,
+       {3.1e-11, 1.2e-11, 0.7e-11},
+       {4e-11, -2e-11, 9e-11},
+       21,
+       0,
+       16,
+       1e-15,
+       3e-15},
+  };
+  for (const ObjCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::vector<IntegerPoint> points =
+        ellipsoidPoints(c.count, c.axes, c.centre, c.digits, c.seed);
+    const MeshPiece piece = loadObj(c.name, points, c.digits, c.exponent);
+    EXPECT_GT(piece.rounding, c.least_bound);
+    EXPECT_LT(piece.rounding, c.most_bound);
+    expectContained(piece, points, c.digits);
+  }
 }
 
 /// 4 x 4 matrices of integers over 10^digits (row-major; the last row is 0 0 0 10^digits).
@@ -359,16 +361,14 @@ TEST_F(FitInputRounding, ColladaTransformElementsAreBoundedHoweverTheyStack) {
       "<rotate>1 0 0 120</rotate><rotate>1 0 0 120</rotate><rotate>1 0 0 120</rotate>",
   };
   for (const std::string& stack : stacks) {
+    SCOPED_TRACE(stack);
     const std::string dae =
         colladaText(positionsText(points, kDigits), points.size(), "<unit meter=\"1\"/>",
                     "<node id=\"n\">" + stack, "</node>");
     const MeshPiece piece =
         splitMesh(loadMesh(dir_.write("stack.dae", dae)), SplitMode::kFile, "stack").front();
-    EXPECT_LT(piece.rounding, 0.1) << stack;  // a bound, not a give-up
-    const Outside outside =
-        fitAndCount(piece.vertices, piece.rounding, exactPoints(points), powerOfTen(kDigits));
-    EXPECT_EQ(outside.with_bound, 0u) << stack;
-    EXPECT_GT(outside.without_bound, 0u) << stack;
+    EXPECT_LT(piece.rounding, 0.1);  // a bound, not a give-up
+    expectContained(piece, points, kDigits);
   }
 }
 
