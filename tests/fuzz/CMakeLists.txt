@@ -17,7 +17,10 @@ set(SSCH_FUZZ_SEEDS_mesh_answer ${CMAKE_CURRENT_SOURCE_DIR}/seeds/mesh_answer)
 # Fit configs: the YAML corpus cases, and the humanoid's JSON config (JSON is YAML).
 set(SSCH_FUZZ_SEEDS_fit_config ${PROJECT_SOURCE_DIR}/data/humanoid/fit-config.json
                                ${PROJECT_SOURCE_DIR}/tests/bad_inputs/config)
-set(SSCH_FUZZ_NAMES model_json trajectory gjk urdf mesh_answer fit_config)
+# Text meshes for the reader's own pass (checkMeshText): the hostile meshes and the humanoid's.
+set(SSCH_FUZZ_SEEDS_mesh_text ${PROJECT_SOURCE_DIR}/tests/bad_inputs/mesh
+                              ${PROJECT_SOURCE_DIR}/data/humanoid/meshes)
+set(SSCH_FUZZ_NAMES model_json trajectory gjk urdf mesh_answer fit_config mesh_text)
 
 # The fixed meshes that every mesh element of a fuzzed URDF is redirected to (fuzz_urdf.cpp).
 # Any filename goes to a usable one: a box, two assimp nodes, the segment and polygon fallbacks
@@ -58,7 +61,7 @@ foreach(name IN LISTS SSCH_FUZZ_NAMES)
   target_link_libraries(${target} PRIVATE ssch::core ssch_warnings)
   target_compile_definitions(${target}
                              PRIVATE SSCH_HUMANOID_MODEL="${PROJECT_SOURCE_DIR}/data/humanoid/model.json")
-  if(name MATCHES "^(urdf|mesh_answer|fit_config)$")
+  if(name MATCHES "^(urdf|mesh_answer|fit_config|mesh_text)$")
     target_link_libraries(${target} PRIVATE ssch::fit)
   endif()
   if(name STREQUAL "urdf")

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "fuzz_check.hpp"
+#include "private_folder.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
@@ -49,32 +50,22 @@ namespace fs = std::filesystem;
 using ssch::Pose;
 using ssch::Vec3;
 
-/// The private folder with the URDF file; removed at exit (not after a crash).
+/// The private folder with the URDF file, and the meshes that mesh elements get.
 class Workspace {
  public:
   Workspace() {
     unsetenv("ROS_PACKAGE_PATH");
-    std::string pattern = (fs::temp_directory_path() / "ssch-fuzz-urdf-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) {
-      std::perror("fuzz_urdf: mkdtemp");
-      std::abort();
-    }
-    dir_ = pattern;
     std::ifstream list(SSCH_FUZZ_URDF_MESHES);
     for (std::string kind, mesh; list >> kind && std::getline(list >> std::ws, mesh);) {
       (kind == "named" ? named_ : any_).emplace_back(mesh);
     }
     SSCH_FUZZ_CHECK(!any_.empty());
   }
-  ~Workspace() {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
   Workspace(const Workspace&) = delete;
   Workspace& operator=(const Workspace&) = delete;
 
   fs::path write(const std::string& text) const {
-    const fs::path file = dir_ / "robot.urdf";
+    const fs::path file = dir_.path() / "robot.urdf";
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out << text;
     SSCH_FUZZ_CHECK(out.good());
@@ -89,7 +80,7 @@ class Workspace {
   }
 
  private:
-  fs::path dir_;
+  ssch::fuzz::PrivateFolder dir_{"ssch-fuzz-urdf"};
   std::vector<fs::path> any_;
   std::vector<fs::path> named_;
 };
