@@ -34,6 +34,7 @@
 #include "ssch/checker.hpp"
 #include "ssch/mesh_export.hpp"
 #include "ssch/model_json.hpp"
+#include "ssch/private_folder.hpp"
 #include "ssch/trajectory.hpp"
 #include "ssch/utf8.hpp"
 
@@ -174,29 +175,6 @@ int findPair(const Checker& checker, const std::string& pair_name) {
   throw InputError("--plot-pair: '" + pair_name + "' is not a checked pair of bodies (A,B)");
 }
 
-/// A private folder under TMPDIR (mkdtemp: mode 0700, a name nobody can guess), removed with
-/// everything in it when this goes away, also when the plot fails.
-class PrivateFolder {
- public:
-  PrivateFolder() {
-    std::string name = (std::filesystem::temp_directory_path() / "ssch-check-XXXXXX").string();
-    if (::mkdtemp(name.data()) == nullptr) {
-      throw std::system_error(errno, std::generic_category(), "mkdtemp " + name);
-    }
-    path_ = name;
-  }
-  ~PrivateFolder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  PrivateFolder(const PrivateFolder&) = delete;
-  PrivateFolder& operator=(const PrivateFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 std::string readFileBytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -254,7 +232,7 @@ std::string plotPng(const Model& model, const CheckerSettings& settings,
     csv << trajectory.time[k] << ',' << state_min << ',' << p.min_distance << ',' << r.min_distance
         << ',' << (r.brake ? 1 : 0) << '\n';
   }
-  const PrivateFolder work;
+  const PrivateFolder work("ssch-check");
   const std::filesystem::path data = work.path() / "distances.csv";
   const std::filesystem::path png = work.path() / "plot.png";
   const std::filesystem::path log = work.path() / "python.log";

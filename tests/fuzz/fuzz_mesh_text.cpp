@@ -16,9 +16,9 @@
 #include <string_view>
 
 #include "fuzz_check.hpp"
-#include "private_folder.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/mesh_text_check.hpp"
+#include "ssch/private_folder.hpp"
 #include "ssch/ssch.hpp"
 
 namespace {
@@ -40,7 +40,7 @@ std::string extensionOf(std::string_view text) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const std::string extension = extensionOf(text);
-  static const ssch::fuzz::PrivateFolder folder("ssch-fuzz-mesh-text");
+  static const ssch::PrivateFolder folder("ssch-fuzz-mesh-text");
   const fs::path file = folder.path() / ("input" + extension);
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);

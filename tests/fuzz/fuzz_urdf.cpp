@@ -30,12 +30,12 @@
 #include <vector>
 
 #include "fuzz_check.hpp"
-#include "private_folder.hpp"
 #include "ssch/fit/hull_points.hpp"
 #include "ssch/fit/urdf_loader.hpp"
 #include "ssch/fit/urdf_model.hpp"
 #include "ssch/kinematics.hpp"
 #include "ssch/model_json.hpp"
+#include "ssch/private_folder.hpp"
 
 #ifndef SSCH_FUZZ_URDF_MESHES
 #error "SSCH_FUZZ_URDF_MESHES must name the file that lists the meshes, one a line"
@@ -80,7 +80,7 @@ class Workspace {
   }
 
  private:
-  ssch::fuzz::PrivateFolder dir_{"ssch-fuzz-urdf"};
+  ssch::PrivateFolder dir_{"ssch-fuzz-urdf"};
   std::vector<fs::path> any_;
   std::vector<fs::path> named_;
 };
