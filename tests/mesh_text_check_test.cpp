@@ -274,6 +274,15 @@ TEST_F(MeshTextCheck, ColladaNodeErrorIsTheLargestOverTheNodesOfSeveralElementsO
                     "<node><translate>7 -6 5</translate><rotate>0 0 1 46</rotate>"
                     "<instance_camera url=\"#c\"/></node>"),
             Eigen::Matrix4d::Zero());
+  // assimp composes a node's elements wherever they stand among its children.
+  EXPECT_EQ(errorOf("after.dae", "<node><rotate>0 0 1 180</rotate>" + geometry +
+                                     "<node/><rotate>0 0 1 90</rotate></node>"),
+            errorOf("before.dae", "<node><rotate>0 0 1 180</rotate><rotate>0 0 1 90</rotate>" +
+                                      geometry + "</node>"));
+  // A NaN is left to the loader, which refuses the non-finite node transform.
+  EXPECT_EQ(errorOf("nan.dae", "<node><rotate>0 0 1 nan</rotate><translate>1 2 3</translate>" +
+                                   geometry + "</node>"),
+            Eigen::Matrix4d::Zero());
   EXPECT_EQ(errorOf("none.obj", "v 0 0 0\n"), Eigen::Matrix4d::Zero());
 }
 

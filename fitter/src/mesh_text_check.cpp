@@ -434,15 +434,11 @@ class ColladaNodeErrors {
 
   /// A start tag `name` (or an end tag "/name").
   void tag(std::string_view name) {
-    if (name == "node" || name == "/node" || name.starts_with("instance_")) endStack();
     if (name == "node") open_.emplace_back();
     if (name == "instance_geometry" || name == "instance_controller" || name == "instance_node") {
       for (OpenNode& node : open_) node.holds_geometry = true;
     }
-    if (name == "/node" && !open_.empty()) {
-      if (open_.back().holds_geometry) largest_ = largest_.cwiseMax(open_.back().error);
-      open_.pop_back();
-    }
+    if (name == "/node" && !open_.empty()) closeNode();
     if (open_.empty()) return;  // assimp reads transforms in nodes only
     if (name == "lookat" || name == "skew") {
       std::string what(1, '<');  // appended: GCC 12 warns falsely (-Wrestrict) on "<" + string
@@ -467,11 +463,24 @@ class ColladaNodeErrors {
     if (!element_.empty()) values_.push_back(std::strtod(std::string(word).c_str(), nullptr));
   }
 
-  /// The entrywise largest error over the file's nodes with geometry (after the last tag).
-  const Eigen::Matrix4d& largest() const { return largest_; }
+  /// The entrywise largest error over the file's nodes with geometry, once the file has ended
+  /// (a node left open counts as closed there).
+  const Eigen::Matrix4d& largest() {
+    while (!open_.empty()) closeNode();
+    return largest_;
+  }
 
  private:
   static constexpr double kU = std::numeric_limits<ai_real>::epsilon() / 2.0;
+
+  /// A node's elements so far, in file order, wherever they stand among its children: assimp
+  /// composes all of them.
+  struct OpenNode {
+    AffineBound bound;
+    bool has_rotate = false;
+    std::size_t elements = 0;
+    bool holds_geometry = false;  ///< in it or below it
+  };
 
   void addElement() {
     const std::size_t needed = element_ == "matrix" ? 16 : element_ == "rotate" ? 4 : 3;
@@ -482,8 +491,13 @@ class ColladaNodeErrors {
               std::to_string(values_.size());
       lines_.fail(what);
     }
+    // A NaN or an infinity makes assimp's node transform not finite, which the loader refuses.
+    for (const double v : values_) {
+      if (!std::isfinite(v)) return;
+    }
     const Eigen::Map<const Eigen::Vector3d> first(values_.data());
     AffineBound x;
+    OpenNode& node = open_.back();
     if (element_ == "translate") {
       x.offset = first.norm();
       x.offset_error = 5.0 * kU * x.offset;
@@ -508,43 +522,33 @@ class ColladaNodeErrors {
             std::to_string(axis));
       }
       x.linear_error = (32.0 + 32.0 * std::abs(values_[3]) * std::numbers::pi / 180.0) * kU;
-      has_rotate_ = true;
+      node.has_rotate = true;
     }
-    node_ = compose(node_, x, kU);
-    ++elements_;
+    node.bound = compose(node.bound, x, kU);
+    ++node.elements;
+    if (!(node.bound.linear_error <= 0.01 * node.bound.linear) ||
+        !std::isfinite(node.bound.offset_error)) {
+      lines_.fail(
+          "a node's transform elements turn too far, or are too many, for assimp's float "
+          "arithmetic");
+    }
   }
 
-  /// The elements of the innermost open node end (at its first child or its end).
-  void endStack() {
-    if (!open_.empty() && (elements_ > 1 || has_rotate_)) {
-      const bool finite = std::isfinite(node_.linear_error) && std::isfinite(node_.offset_error);
-      if (!finite || node_.linear_error > 0.01 * node_.linear) {
-        lines_.fail(
-            "a node's transform elements turn too far, or are too many, for assimp's "
-            "float arithmetic");
-      }
+  void closeNode() {
+    const OpenNode& node = open_.back();
+    if (node.holds_geometry && (node.elements > 1 || node.has_rotate)) {
       Eigen::Matrix4d error = Eigen::Matrix4d::Zero();
-      error.topLeftCorner<3, 3>().setConstant(node_.linear_error);
-      error.topRightCorner<3, 1>().setConstant(node_.offset_error);
-      open_.back().error = error;
+      error.topLeftCorner<3, 3>().setConstant(node.bound.linear_error);
+      error.topRightCorner<3, 1>().setConstant(node.bound.offset_error);
+      largest_ = largest_.cwiseMax(error);
     }
-    node_ = AffineBound{};
-    has_rotate_ = false;
-    elements_ = 0;
+    open_.pop_back();
   }
-
-  struct OpenNode {
-    Eigen::Matrix4d error = Eigen::Matrix4d::Zero();  ///< of its own elements
-    bool holds_geometry = false;                      ///< in it or below it
-  };
 
   const Lines& lines_;
   std::vector<OpenNode> open_;  ///< the nodes open at the current tag, outermost first
   std::string element_;         ///< the open transform element, or empty
   std::vector<double> values_;
-  AffineBound node_;  ///< the innermost open node's elements so far
-  bool has_rotate_ = false;
-  std::size_t elements_ = 0;
   Eigen::Matrix4d largest_ = Eigen::Matrix4d::Zero();
 };
 
