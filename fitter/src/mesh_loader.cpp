@@ -205,13 +205,15 @@ Eigen::Matrix4d parsedEntriesCut(double fraction_cut) {
 }
 
 /// The bound above for one vertex v (as assimp holds it) under the chain `at`, with the file's
-/// fraction cut c.
-double roundingOf(const aiVector3D& v, const PendingNode& at, double fraction_cut) {
+/// fraction cut c. `exact_numbers`: c = 0 and E_d = 0 (the usual file), whose cut part is 0.
+double roundingOf(const aiVector3D& v, const PendingNode& at, double fraction_cut,
+                  bool exact_numbers) {
   auto magnitude = [](ai_real x) { return std::max<double>(std::abs(x), kSmallestNormal); };
   const Eigen::Vector4d point(magnitude(v.x), magnitude(v.y), magnitude(v.z), 1.0);
+  const double relative = 1.01 * at.relative_error * (at.magnitude * point).head<3>().norm();
+  if (exact_numbers) return relative;
   const Eigen::Vector4d cut(fraction_cut, fraction_cut, fraction_cut, 0.0);
-  return 1.01 * at.relative_error * (at.magnitude * point).head<3>().norm() +
-         1.05 * (at.magnitude * cut + at.cut_error * (point + cut)).head<3>().norm();
+  return relative + 1.05 * (at.magnitude * cut + at.cut_error * (point + cut)).head<3>().norm();
 }
 
 /// The distinct positions among a mesh's vertices. A binary STL (and assimp's OBJ reader) repeats
@@ -272,6 +274,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
   part.mesh = mesh.mName.C_Str();
   const Eigen::Matrix3d linear = at.transform.topLeftCorner<3, 3>();
   const Vec3 offset = at.transform.topRightCorner<3, 1>();
+  const bool exact_numbers = fraction_cut == 0.0 && at.cut_error.isZero();
   std::vector<char> used(mesh.mNumVertices, 0);
   DistinctPositions distinct(mesh.mNumVertices);
   for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
@@ -301,7 +304,7 @@ void addInstance(const aiScene& scene, unsigned mesh_index, const PendingNode& a
                          "' is not finite");
       }
       part.vertices.push_back(p);
-      part.rounding = std::max(part.rounding, roundingOf(v, at, fraction_cut));
+      part.rounding = std::max(part.rounding, roundingOf(v, at, fraction_cut, exact_numbers));
     }
   }
   if (part.triangles > 0) out.parts.push_back(std::move(part));
@@ -350,7 +353,6 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   // No post-processing: the fit needs only the vertices that faces use, and assimp's own
   // triangulation asserts (aborting the process) on the empty faces of a truncated OFF file.
   const MeshTextNumbers text = checkMeshText(source, source);
-  const double fraction_cut = text.fraction_cut;
   const aiScene* scene = nullptr;
   std::string repair;
   {
@@ -375,7 +377,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
   std::vector<PendingNode> stack;
   const bool transforms_in_file = formatHasTransforms(source);
   const Eigen::Matrix4d matrix_cut =
-      transforms_in_file ? Eigen::Matrix4d(parsedEntriesCut(fraction_cut) + text.node_error)
+      transforms_in_file ? Eigen::Matrix4d(parsedEntriesCut(text.fraction_cut) + text.node_error)
                          : Eigen::Matrix4d::Zero();
   const Eigen::Matrix4d root = toEigen(scene->mRootNode->mTransformation);
   stack.push_back({scene->mRootNode, root, flooredMagnitude(root),
@@ -390,7 +392,7 @@ LoadedMesh readMesh(const std::string& source, const LoadOptions& options) {
       throw InputError(source + ": node '" + at.path + "' has a non-finite transform");
     }
     for (unsigned k = 0; k < at.node->mNumMeshes; ++k) {
-      addInstance(*scene, at.node->mMeshes[k], at, fraction_cut, source, out);
+      addInstance(*scene, at.node->mMeshes[k], at, text.fraction_cut, source, out);
     }
     if (at.node->mNumChildren > 0 && at.depth + 1 > kMaxNodeDepth) {
       throw InputError(source + ": the node tree is deeper than " + std::to_string(kMaxNodeDepth));

@@ -40,7 +40,7 @@ struct NumberText {
   std::size_t integer_digits = 0;   ///< significant digits before the point (no leading zeros)
   std::size_t fraction_digits = 0;  ///< digits after the point
   std::size_t exponent_digits = 0;  ///< significant digits of the exponent
-  double exponent = 0.0;            ///< the exponent's value (exact for up to 15 digits)
+  double exponent = 0.0;            ///< its value, capped at +-1e6 (10^e is 0 or inf long before)
 };
 
 /// The parts of `t` if it is a number as fast_atoreal_move reads it in full (nan and inf have
@@ -54,19 +54,18 @@ std::optional<NumberText> readNumber(std::string_view t) {
       equalsIgnoringCase(rest, "infinity")) {
     return number;
   }
-  // Counts the digits from i on, and those after the leading zeros.
-  auto digits = [&](std::size_t& significant) {
+  // Counts the digits from i on, and into `significant` those after the leading zeros.
+  auto digits = [&](std::size_t* significant) {
     const std::size_t start = i;
     for (; i < t.size() && isDigit(t[i]); ++i) {
-      if (significant > 0 || t[i] != '0') ++significant;
+      if (significant != nullptr && (*significant > 0 || t[i] != '0')) ++*significant;
     }
     return i - start;
   };
-  const std::size_t integer = digits(number.integer_digits);
-  std::size_t fraction_significant = 0;
+  const std::size_t integer = digits(&number.integer_digits);
   if (i < t.size() && (t[i] == '.' || t[i] == ',')) {
     ++i;
-    number.fraction_digits = digits(fraction_significant);
+    number.fraction_digits = digits(nullptr);
   }
   if (integer + number.fraction_digits == 0) return std::nullopt;
   if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
@@ -74,8 +73,10 @@ std::optional<NumberText> readNumber(std::string_view t) {
     const bool negative = i < t.size() && t[i] == '-';
     if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
     const std::size_t start = i;
-    if (digits(number.exponent_digits) == 0) return std::nullopt;
-    number.exponent = std::strtod(std::string(t.substr(start, i - start)).c_str(), nullptr);
+    if (digits(&number.exponent_digits) == 0) return std::nullopt;
+    for (std::size_t k = start; k < i; ++k) {
+      number.exponent = std::min(10.0 * number.exponent + (t[k] - '0'), 1e6);
+    }
     if (negative) number.exponent = -number.exponent;
   }
   if (i != t.size()) return std::nullopt;
