@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ssch/fit/canonical_frame.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/initial_guess.hpp"
 #include "ssch/fit/nlopt_optimizer.hpp"
@@ -85,6 +86,30 @@ TEST(FitNlopt, EveryAlgorithmDescendsAndEndsFeasible) {
     EXPECT_EQ(watched.iterations, result.iterations) << nloptName(algorithm);
   }
   EXPECT_EQ(stalls, 0);
+}
+
+// MMA's inner iterations are capped (NloptOptions::mma_inner_evaluations). Started at the centre
+// of a 1000 m cube at n = 1, which is already its minimum sphere, MMA without the cap spent all its
+// evaluations in one inner loop (the constraints' rounding kept its approximation from ever being
+// conservative) and took 97 s; the same run on a 1 m cube converged in 10 evaluations.
+TEST(FitNlopt, MmaConvergesAtTheMinimumSphereOfABodyOfAnySize) {
+  for (const double size : {1.0, 3.0, 1000.0}) {
+    std::vector<Vec3> corners;
+    for (int i = 0; i < 8; ++i) corners.push_back(size * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+    // In the fitter's frame (canonical_frame.hpp), where the centre is the origin.
+    const BodyPoints body = prepareBody(canonicalPoints(canonicalFrame(corners), corners), "cube");
+    const FitObjective objective(body.hull);
+    const std::vector<Vec3> centre{Vec3::Zero()};
+    const double sphere = objective.volume(centre, objective.radius(centre));
+    NloptOptions options;
+    options.algorithm = NloptAlgorithm::kMma;
+    const LocalResult result = optimizeNlopt(objective, centre, options);
+    std::printf("%g m cube: %d evaluations, volume / minimum sphere's %.12f\n", size,
+                result.iterations, result.volume / sphere);
+    EXPECT_TRUE(result.converged) << size;
+    EXPECT_LT(result.iterations, 200) << size;
+    EXPECT_NEAR(result.volume, sphere, 1e-9 * sphere) << size;
+  }
 }
 
 TEST(FitNlopt, NamesRoundTrip) {

@@ -142,6 +142,10 @@ LocalResult optimizeNlopt(const FitObjective& objective, std::vector<Vec3> start
   opt.set_xtol_rel(options.relative_tolerance);
   opt.set_maxeval(options.max_evaluations);
   if (options.algorithm == NloptAlgorithm::kCobyla) opt.set_initial_step(options.initial_step);
+  if (options.algorithm == NloptAlgorithm::kMma) {
+    opt.set_param("inner_maxeval", options.mma_inner_evaluations);
+    opt.set_param("dual_maxeval", options.mma_dual_evaluations);
+  }
   double value = 0.0;
   nlopt::result status = nlopt::FAILURE;
   try {

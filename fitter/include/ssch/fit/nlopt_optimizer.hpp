@@ -30,6 +30,21 @@ struct NloptOptions {
   int max_evaluations = 2000;        ///< of the objective
   double relative_tolerance = 1e-9;  ///< on the volume (NLopt's ftol_rel) and on x (xtol_rel)
   double initial_step = 0.05;        ///< COBYLA's first step, as a fraction of the scale
+  /// MMA's inner iterations at one point: it raises its penalty until its approximation is
+  /// conservative, i.e. not below the function's value at the trial point (NLopt's
+  /// "inner_maxeval", unlimited by default). A constraint's rounding error does not shrink with
+  /// the step, so where the problem is flat to rounding that may never happen: at the centre of
+  /// a 1000 m cube (its minimum sphere's, where the fitter starts n = 1 and n = 2), MMA spent all
+  /// 2000 evaluations there, about 100 s (fit_nlopt_test). NLopt's manual suggests 5 or 10 for
+  /// such inaccuracies; on the cube 5 ends higher at some sizes, 10 and 20 do not.
+  int mma_inner_evaluations = 20;
+  /// Evaluations of the nested optimizer that solves MMA's dual problem at every evaluation
+  /// (NLopt's "dual_maxeval", 100000 by default, to a relative tolerance of 1e-14 that it rarely
+  /// meets here): that dual solve was 95 % of MMA's time. 100 and 30 end higher and are not much
+  /// faster, as MMA then takes more evaluations. With both caps, ssch-fit on the 1000 m cube takes
+  /// 0.3 s of CPU instead of 186 s, and on panda's link3, hand and finger (n = 4, 100 restarts)
+  /// 33 s instead of 260 s, at the same volumes to 6 digits.
+  int mma_dual_evaluations = 1000;
   /// Watches each run, which beats at every evaluation (COBYLA can loop forever without one,
   /// stall_guard.hpp); null: not watched.
   StallGuard* stall_guard = nullptr;
