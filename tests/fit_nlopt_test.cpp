@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "box_corners.hpp"
 #include "ssch/fit/canonical_frame.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/initial_guess.hpp"
@@ -91,11 +92,10 @@ TEST(FitNlopt, EveryAlgorithmDescendsAndEndsFeasible) {
 // MMA's inner iterations are capped (NloptOptions::mma_inner_evaluations). Started at the centre
 // of a 1000 m cube at n = 1, which is already its minimum sphere, MMA without the cap spent all its
 // evaluations in one inner loop (the constraints' rounding kept its approximation from ever being
-// conservative) and took 97 s; the same run on a 1 m cube converged in 10 evaluations.
+// conservative) and took 97 to 139 s; the same run on a 1 m cube converged in 10 evaluations.
 TEST(FitNlopt, MmaConvergesAtTheMinimumSphereOfABodyOfAnySize) {
   for (const double size : {1.0, 3.0, 1000.0}) {
-    std::vector<Vec3> corners;
-    for (int i = 0; i < 8; ++i) corners.push_back(size * Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+    const std::vector<Vec3> corners = test::boxCorners(Vec3::Constant(size / 2));
     // In the fitter's frame (canonical_frame.hpp), where the centre is the origin.
     const BodyPoints body = prepareBody(canonicalPoints(canonicalFrame(corners), corners), "cube");
     const FitObjective objective(body.hull);

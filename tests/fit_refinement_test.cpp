@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "box_corners.hpp"
 #include "ssch/convex_hull.hpp"
 #include "ssch/fit/fitter.hpp"
 #include "ssch/fit/refinement.hpp"
@@ -19,16 +20,8 @@
 namespace ssch::fit {
 namespace {
 
+using test::boxCorners;
 using test::Random;
-
-std::vector<Vec3> boxCorners(const Vec3& half) {
-  std::vector<Vec3> corners;
-  for (int k = 0; k < 8; ++k) {
-    corners.emplace_back(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
-                         k & 4 ? half.z() : -half.z());
-  }
-  return corners;
-}
 
 BatchOptimizer slpBatch(const FitObjective& objective) {
   return [&objective](const std::vector<std::vector<Vec3>>& starts) {
